@@ -1,0 +1,415 @@
+/*
+ * test_cli.c - build/skeltrack from the outside: `info` on every real
+ * recording against /work/shared/data/MANIFEST.md, the one-line error
+ * contract on bad input, `convert` round trips and `models`.
+ *
+ * The binary is $BUILD/skeltrack (BUILD defaults to "build"); `make test`
+ * builds it first.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cmocka.h>
+
+#include "test_data.h"
+
+#define OUT_MAX (1 << 20)
+
+static char bin[512];
+static char out_buf[OUT_MAX];
+static char err_buf[OUT_MAX];
+
+static int setup(void **state)
+{
+    const char *b = getenv("BUILD");
+    struct stat st;
+    (void)state;
+    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
+    if (stat(bin, &st) != 0) {
+        fprintf(stderr, "test_cli: %s does not exist; run `make` (or `make test`) first\n", bin);
+        return -1;
+    }
+    return 0;
+}
+
+static void read_all(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    buf[0] = 0;
+    if (f == NULL) {
+        return;
+    }
+    n = fread(buf, 1, cap - 1, f);
+    buf[n] = 0;
+    fclose(f);
+}
+
+/* Run "bin ARGS", capture stdout and stderr; returns the exit status
+ * (-1 when it did not exit normally). */
+static int run(const char *args)
+{
+    char cmd[4096];
+    char o[600], e[600];
+    int rc;
+    snprintf(o, sizeof o, "%s/out.txt", td_tmpdir());
+    snprintf(e, sizeof e, "%s/err.txt", td_tmpdir());
+    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s'", bin, args, o, e);
+    rc = system(cmd);
+    read_all(o, out_buf, sizeof out_buf);
+    read_all(e, err_buf, sizeof err_buf);
+    if (rc == -1 || !WIFEXITED(rc)) {
+        return -1;
+    }
+    return WEXITSTATUS(rc);
+}
+
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s != 0; s++) {
+        if (*s == '\n') {
+            n++;
+        }
+    }
+    return n;
+}
+
+/* Value of "key: value" in out_buf as a double; fails the test when absent. */
+static double field(const char *key)
+{
+    char pat[80];
+    const char *p;
+    snprintf(pat, sizeof pat, "\n%s: ", key);
+    if (strncmp(out_buf, pat + 1, strlen(pat + 1)) == 0) {
+        p = out_buf + strlen(pat + 1);
+    } else {
+        p = strstr(out_buf, pat);
+        if (p == NULL) {
+            print_error("no '%s:' line in:\n%s\n", key, out_buf);
+            fail();
+        }
+        p += strlen(pat);
+    }
+    return strtod(p, NULL);
+}
+
+static void test_info_cmu(void **state)
+{
+    char path[1024], args[1200];
+    (void)state;
+    if (td_path(path, sizeof path, "c3d/cmu_02_05.c3d") == NULL) {
+        skip();
+    }
+    snprintf(args, sizeof args, "info '%s'", path);
+    assert_int_equal(run(args), 0);
+    assert_non_null(strstr(out_buf, "\nmarkers: 41\n"));
+    assert_non_null(strstr(out_buf, "\nframes: 1854\n"));
+    assert_non_null(strstr(out_buf, "\nrate_hz: 120\n"));
+    assert_non_null(strstr(out_buf, "\nformat: C3D\n"));
+    assert_non_null(strstr(out_buf, "\nup_axis: +z\n"));
+    assert_string_equal(err_buf, "");
+    snprintf(args, sizeof args, "info --json '%s'", path);
+    assert_int_equal(run(args), 0);
+    assert_int_equal(count_lines(out_buf), 1);
+    assert_non_null(strstr(out_buf, "\"markers\": 41"));
+    assert_non_null(strstr(out_buf, "\"frames\": 1854"));
+    assert_non_null(strstr(out_buf, "\"rate_hz\": 120"));
+}
+
+typedef struct {
+    const char *rel;
+    int markers;
+    int unlabeled; /* -1: not checked */
+    long frames;
+    double rate_hz;
+} manifest_row_t;
+
+/* From /work/shared/data/MANIFEST.md (Mk, frames, Hz). One deliberate
+ * difference: Dance1.c3d declares POINT:FRAMES = 499 (the MANIFEST's figure)
+ * but its header range is 2..499 and the file holds exactly 498 frames of
+ * data (file size - data start = 498 * 672 bytes), so 498 is what a reader
+ * can deliver. Its rate is stored as the float 65.0364 (MANIFEST: 65.04). */
+static const manifest_row_t manifest[] = {
+    {"c3d/cmu_02_05.c3d", 41, -1, 1854, 120.0},
+    {"c3d/kinematics_tennis_serve.c3d", 39, -1, 1092, 50.0},
+    {"c3d/kinematics_tennis_serve_nan.c3d", 39, -1, 1092, 50.0},
+    {"c3d/kinematics_tennis_serve_2players.c3d", 78, -1, 599, 50.0},
+    {"c3d/mocap36.c3d", 36, -1, 1380, 100.0},
+    {"c3d/PiG_Motion-FlatFoot-Full.c3d", 35, -1, 315, 100.0},
+    {"c3d/Qualisys.c3d", 55, -1, 340, 200.0},
+    {"c3d/markers_analogs.c3d", 51, -1, 580, 100.0},
+    {"c3d/Eb015pr.c3d", 26, -1, 450, 50.0},
+    {"c3d/gait-raw.c3d", 27, -1, 142, 50.0},
+    {"c3d/phasespace_sample.c3d", 40, -1, 701, 30.0},
+    {"c3d/Dance1.c3d", 40, -1, 498, 65.04},
+    {"hdm05/HDM_dg_06-03_03_120.c3d", 41, -1, 202, 120.0},
+    {"trc/Gait2392_subject01_walk1.trc", 41, -1, 151, 60.0},
+    {"trc/Gait2392_subject01_static.trc", 49, -1, 300, 60.0},
+    {"trc/Hamner_subject02_running.trc", 41, -1, 600, 60.0},
+    {"trc/Rajagopal_motion_capture_run.trc", 42, -1, 510, 100.0},
+    {"trc/Rajagopal_motion_capture_walk.trc", 41, -1, 238, 100.0},
+    {"trc/T.trc", 41, -1, 89, 30.0},
+    {"trc/ballet_reduced.trc", 41, -1, 100, 30.0},
+    {"trc/Gait.trc", 33, -1, 487, 100.0},
+    {"mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_labeled.trc", 11, -1, 10500, 300.0},
+    {"mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_unidentified.trc", 0, 58, 10500, 300.0},
+};
+
+static void test_info_manifest(void **state)
+{
+    size_t i;
+    int tested = 0, wrong = 0;
+    (void)state;
+    if (td_data_dir() == NULL) {
+        skip();
+    }
+    for (i = 0; i < sizeof manifest / sizeof manifest[0]; i++) {
+        const manifest_row_t *m = &manifest[i];
+        char path[1024], args[1200];
+        int rc;
+        double mk, fr, hz, un;
+        if (td_path(path, sizeof path, m->rel) == NULL) {
+            print_message("absent, skipped: %s\n", m->rel);
+            continue;
+        }
+        snprintf(args, sizeof args, "info '%s'", path);
+        rc = run(args);
+        tested++;
+        if (rc != 0) {
+            print_error("%s: exit %d: %s", m->rel, rc, err_buf);
+            wrong++;
+            continue;
+        }
+        mk = field("markers");
+        fr = field("frames");
+        hz = field("rate_hz");
+        un = field("unlabeled");
+        if ((int)mk != m->markers || (long)fr != m->frames || !(hz > m->rate_hz - 0.01 && hz < m->rate_hz + 0.01) ||
+            (m->unlabeled >= 0 && (int)un != m->unlabeled)) {
+            print_error("%s: markers %g frames %g rate %g unlabeled %g; MANIFEST: %d %ld %g %d\n", m->rel, mk,
+                        fr, hz, un, m->markers, m->frames, m->rate_hz, m->unlabeled);
+            wrong++;
+        }
+    }
+    if (tested == 0) {
+        skip();
+    }
+    assert_int_equal(wrong, 0);
+}
+
+/* One line on stderr starting "skeltrack: FILE: ", nothing on stdout, exit != 0. */
+static void expect_one_line_error(const char *file, const char *args)
+{
+    char pre[1200];
+    int rc = run(args);
+    if (rc == 0 || count_lines(err_buf) != 1) {
+        print_error("args: %s\nexit %d\nstderr:\n%s\n", args, rc, err_buf);
+    }
+    assert_true(rc != 0);
+    assert_true(rc != -1);
+    assert_int_equal(count_lines(err_buf), 1);
+    snprintf(pre, sizeof pre, "skeltrack: %s: ", file);
+    if (strncmp(err_buf, pre, strlen(pre)) != 0) {
+        print_error("stderr '%s' does not start with '%s'\n", err_buf, pre);
+        fail();
+    }
+    assert_true(strlen(err_buf) > strlen(pre) + 1); /* a reason follows */
+    assert_string_equal(out_buf, "");
+}
+
+static void write_file(const char *path, const void *data, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    if (len > 0) {
+        assert_int_equal(fwrite(data, 1, len, f), len);
+    }
+    fclose(f);
+}
+
+static void test_info_bad_input(void **state)
+{
+    const char *tmp = td_tmpdir();
+    char p[700], args[1600], real[1024];
+    static const char text[] = "this is not a c3d file\njust some text\n";
+    (void)state;
+
+    snprintf(p, sizeof p, "%s/empty.c3d", tmp);
+    write_file(p, "", 0);
+    snprintf(args, sizeof args, "info '%s'", p);
+    expect_one_line_error(p, args);
+
+    snprintf(p, sizeof p, "%s/empty.trc", tmp);
+    write_file(p, "", 0);
+    snprintf(args, sizeof args, "info '%s'", p);
+    expect_one_line_error(p, args);
+
+    snprintf(p, sizeof p, "%s/text.c3d", tmp);
+    write_file(p, text, sizeof text - 1);
+    snprintf(args, sizeof args, "info '%s'", p);
+    expect_one_line_error(p, args);
+
+    snprintf(p, sizeof p, "%s/does-not-exist.c3d", tmp);
+    snprintf(args, sizeof args, "info '%s'", p);
+    expect_one_line_error(p, args);
+
+    snprintf(p, sizeof p, "%s/unknown.xyz", tmp);
+    write_file(p, text, sizeof text - 1);
+    snprintf(args, sizeof args, "info '%s'", p);
+    expect_one_line_error(p, args);
+    assert_non_null(strstr(err_buf, ".xyz"));
+
+    if (td_path(real, sizeof real, "c3d/cmu_02_05.c3d") != NULL) {
+        unsigned char head[1000];
+        FILE *f = fopen(real, "rb");
+        assert_non_null(f);
+        assert_int_equal(fread(head, 1, sizeof head, f), sizeof head);
+        fclose(f);
+        snprintf(p, sizeof p, "%s/truncated.c3d", tmp);
+        write_file(p, head, sizeof head);
+        snprintf(args, sizeof args, "info '%s'", p);
+        expect_one_line_error(p, args);
+        /* a truncated one with its parameter section but half its data */
+        {
+            unsigned char *buf = malloc(600000);
+            size_t n;
+            assert_non_null(buf);
+            f = fopen(real, "rb");
+            assert_non_null(f);
+            n = fread(buf, 1, 600000, f);
+            fclose(f);
+            snprintf(p, sizeof p, "%s/half.c3d", tmp);
+            write_file(p, buf, n);
+            free(buf);
+            snprintf(args, sizeof args, "info '%s'", p);
+            expect_one_line_error(p, args);
+        }
+    }
+}
+
+static void test_usage(void **state)
+{
+    (void)state;
+    assert_int_equal(run("info --help"), 0);
+    assert_non_null(strstr(out_buf, "usage: skeltrack info"));
+    assert_int_equal(run("convert --help"), 0);
+    assert_non_null(strstr(out_buf, "usage: skeltrack convert"));
+    assert_int_equal(run("models --help"), 0);
+    assert_non_null(strstr(out_buf, "usage: skeltrack models"));
+    assert_int_equal(run("info"), 2);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(run("convert onlyone.c3d"), 2);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(run("info --bogus x.c3d"), 2);
+    assert_int_equal(count_lines(err_buf), 1);
+}
+
+static void convert_roundtrip(const char *rel, const char *mid_ext)
+{
+    char real[1024], mid[700], back[700], args[3000];
+    double mk0, fr0, mk1, fr1, mk2, fr2;
+    if (td_path(real, sizeof real, rel) == NULL) {
+        skip();
+    }
+    snprintf(args, sizeof args, "info '%s'", real);
+    assert_int_equal(run(args), 0);
+    mk0 = field("markers");
+    fr0 = field("frames");
+    snprintf(mid, sizeof mid, "%s/rt_mid.%s", td_tmpdir(), mid_ext);
+    snprintf(back, sizeof back, "%s/rt_back.%s", td_tmpdir(), strcmp(mid_ext, "trc") == 0 ? "c3d" : "trc");
+    snprintf(args, sizeof args, "convert '%s' '%s'", real, mid);
+    if (run(args) != 0) {
+        print_error("%s", err_buf);
+        fail();
+    }
+    assert_non_null(strstr(out_buf, "converted: "));
+    snprintf(args, sizeof args, "info '%s'", mid);
+    assert_int_equal(run(args), 0);
+    mk1 = field("markers");
+    fr1 = field("frames");
+    snprintf(args, sizeof args, "convert '%s' '%s'", mid, back);
+    if (run(args) != 0) {
+        print_error("%s", err_buf);
+        fail();
+    }
+    snprintf(args, sizeof args, "info '%s'", back);
+    assert_int_equal(run(args), 0);
+    mk2 = field("markers");
+    fr2 = field("frames");
+    assert_int_equal((int)mk1, (int)mk0);
+    assert_int_equal((int)mk2, (int)mk0);
+    assert_int_equal((long)fr1, (long)fr0);
+    assert_int_equal((long)fr2, (long)fr0);
+}
+
+static void test_convert_c3d_trc_c3d(void **state)
+{
+    (void)state;
+    convert_roundtrip("c3d/cmu_02_05.c3d", "trc");
+}
+
+static void test_convert_trc_c3d_trc(void **state)
+{
+    (void)state;
+    convert_roundtrip("trc/Gait2392_subject01_walk1.trc", "c3d");
+}
+
+static void test_convert_errors(void **state)
+{
+    char real[1024], p[700], args[2000];
+    (void)state;
+    snprintf(p, sizeof p, "%s/missing-input.c3d", td_tmpdir());
+    snprintf(args, sizeof args, "convert '%s' '%s/x.trc'", p, td_tmpdir());
+    expect_one_line_error(p, args);
+    if (td_path(real, sizeof real, "c3d/cmu_02_05.c3d") == NULL) {
+        skip();
+    }
+    snprintf(p, sizeof p, "%s/out.bvhx", td_tmpdir());
+    snprintf(args, sizeof args, "convert '%s' '%s'", real, p);
+    expect_one_line_error(p, args);
+    snprintf(p, sizeof p, "/nonexistent-dir-skeltrack/out.trc");
+    snprintf(args, sizeof args, "convert '%s' '%s'", real, p);
+    expect_one_line_error(p, args);
+}
+
+static void test_models(void **state)
+{
+    (void)state;
+    assert_int_equal(run("models"), 0);
+    assert_non_null(strstr(out_buf, "model: sheep "));
+    assert_non_null(strstr(out_buf, "model: human "));
+    assert_non_null(strstr(out_buf, "dof="));
+    assert_int_equal(run("models sheep"), 0);
+    assert_non_null(strstr(out_buf, "model: sheep\n"));
+    assert_non_null(strstr(out_buf, "\nsegment: 0 "));
+    assert_non_null(strstr(out_buf, " lf_hoof "));
+    assert_non_null(strstr(out_buf, " head_end "));
+    assert_true((int)field("dof") == 3 + 3 * (int)field("segments"));
+    assert_int_equal(run("models human"), 0);
+    assert_non_null(strstr(out_buf, " l_ankle "));
+    assert_non_null(strstr(out_buf, " head_end "));
+    expect_one_line_error("no-such-model", "models no-such-model");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_usage),
+        cmocka_unit_test(test_info_cmu),
+        cmocka_unit_test(test_info_manifest),
+        cmocka_unit_test(test_info_bad_input),
+        cmocka_unit_test(test_convert_c3d_trc_c3d),
+        cmocka_unit_test(test_convert_trc_c3d_trc),
+        cmocka_unit_test(test_convert_errors),
+        cmocka_unit_test(test_models),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
