@@ -18,6 +18,7 @@ static const cmd_t cmds[] = {
     {"convert", cmd_convert, "IN OUT            C3D <-> TRC (by extension), labels and gaps kept"},
     {"models", cmd_models, "[NAME|FILE]        the built-in skeleton models, their segments and joints"},
     {"synth", cmd_synth, "--model M ...        synthetic recording with ground truth"},
+    {"track", cmd_track, "--model M --in REC  label and solve a recording online"},
 };
 
 void cli_error(const char *fmt, ...)

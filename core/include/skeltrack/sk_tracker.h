@@ -1,0 +1,270 @@
+/*
+ * sk_tracker.h - the online tracker: frames of unlabeled points in, a label
+ * per point and the skeleton pose out, in fixed memory.
+ *
+ * One sk_tracker_t holds all state; its size is fixed by sk_config.h and it
+ * never allocates. Per frame (paper V, VI):
+ *   1. labeling: optimal assignment of observations to markers seen in the
+ *      previous frame (predicted by their velocity), gated; then the
+ *      leftovers against the positions the current skeleton predicts for the
+ *      other markers; then ghosts, of which persistent points on the body
+ *      become new markers;
+ *   2. pose optimization (eq. 4) on the labeled observations;
+ *   3. update: two zero-motion Kalman filters per marker on its offset in
+ *      its segment's frame, and a change of segment when the marker's
+ *      variance shows it rides another one;
+ *   4. lost-track detection, and re-initialization by the configured method.
+ * Time arrives in the frame (t_us); the core never reads a clock.
+ */
+#ifndef SKELTRACK_SK_TRACKER_H
+#define SKELTRACK_SK_TRACKER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "skeltrack/sk_assign.h"
+#include "skeltrack/sk_config.h"
+#include "skeltrack/sk_skeleton.h"
+#include "skeltrack/sk_solve.h"
+#include "skeltrack/sk_status.h"
+
+/* Candidate new markers followed at once. */
+#ifndef SK_MAX_CANDIDATES
+#define SK_MAX_CANDIDATES 16U
+#endif
+/* Other segments a marker's association is compared with (parent, children). */
+#ifndef SK_ALT_SEGS
+#define SK_ALT_SEGS 4U
+#endif
+/* Frames in the optimization-error window lambda_N (paper VII-A). */
+#ifndef SK_LAMBDA_N
+#define SK_LAMBDA_N 50U
+#endif
+#if (SK_MAX_CANDIDATES < 1U) || (SK_MAX_CANDIDATES > 64U)
+#error "SK_MAX_CANDIDATES must be in [1, 64]"
+#endif
+#if (SK_ALT_SEGS < 1U) || (SK_ALT_SEGS > 8U)
+#error "SK_ALT_SEGS must be in [1, 8]"
+#endif
+#if (SK_LAMBDA_N < 1U) || (SK_LAMBDA_N > 1000U)
+#error "SK_LAMBDA_N must be in [1, 1000]"
+#endif
+
+/* Labels of observations in a result, besides marker ids 0..n_markers-1. */
+#define SK_LABEL_GHOST (-1)     /* not a marker (reflection, clutter, unknown) */
+#define SK_LABEL_INVALID (-2)   /* non-finite coordinates: rejected */
+#define SK_LABEL_DUPLICATE (-3) /* the same point as an earlier observation */
+#define SK_LABEL_NONE (-4)      /* not processed (bad frame, not initialized) */
+
+typedef enum {
+    SK_INIT_TPOSE = 0,    /* standing-pose start: T-pose, A-pose, arms down */
+    SK_INIT_KMEANS = 1,   /* quadruped k-means start (paper IV-B) */
+    SK_INIT_POSEDB = 2,   /* pose-database start (paper IV-A) */
+    SK_INIT_EXTERNAL = 3  /* the caller gives the first pose (sk_tracker_set_pose) */
+} sk_init_method_t;
+
+/* Result flags. */
+#define SK_RF_TRACKING 0x01U  /* the tracker is tracking after this frame */
+#define SK_RF_INIT 0x02U      /* initialized on this frame */
+#define SK_RF_LOST 0x04U      /* tracking was lost on this frame */
+#define SK_RF_BAD_FRAME 0x08U /* frame rejected (capacity, time) or judged bad */
+#define SK_RF_NOCONV 0x10U    /* the solver hit its iteration cap */
+#define SK_RF_EMPTY 0x20U     /* no valid observation */
+
+/* One frame as the cameras deliver it. The core never modifies it. */
+typedef struct {
+    int64_t t_us;       /* capture time, microseconds, strictly increasing */
+    uint32_t n_obs;     /* number of points; > SK_MAX_OBS is SK_E_CAPACITY */
+    const float *xyz;   /* n_obs * 3 floats, metres, world frame, z up */
+} sk_frame_t;
+
+typedef struct {
+    uint32_t init_method;    /* sk_init_method_t */
+    bool update;             /* Kalman update of offsets and segments (paper VI) */
+    float gate_pred_m;       /* stage-1 gate around a marker's predicted position */
+    float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
+    float outlier_m;         /* a labeled point further than this from its marker is dropped */
+    float dup_m;             /* points closer than this are duplicates */
+    float new_marker_s;      /* a point must persist this long to become a marker */
+    float lik_min;           /* segment likelihood at or above which a point is on the body */
+    uint32_t lost_frames;    /* bad frames in a row that make a lost track */
+    float lost_min_fraction; /* labeled share of markers below which a frame is bad */
+    float lost_cost_m;       /* RMS residual per labeled marker above which a frame is bad */
+    float kf_fast_q;         /* process noise of R_t, m^2/s */
+    float kf_fast_r;         /* measurement noise of R_t, m^2 */
+    float kf_slow_q;         /* process noise of R^_t, m^2/s */
+    float kf_slow_r;         /* measurement noise of R^_t, m^2 */
+    float kf_tie_r;          /* how tightly R_t is held to R^_t, m^2 */
+    float kf_init_var;       /* variance of an offset at initialization, m^2 */
+    float seg_switch_ratio;  /* variance ratio that moves a marker to another segment */
+    float seg_switch_min_m;  /* own-segment RMS spread below which it never moves */
+    float seg_tau_s;         /* time constant of the association statistics */
+    float height_m;          /* subject height for the standing start; 0 = estimate */
+    float init_max_rms_m;    /* standing start declines above this fit RMS */
+    sk_solve_params_t solve;
+} sk_params_t;
+
+typedef struct {
+    uint8_t active;
+    uint8_t segment;           /* zeta_t(m) */
+    uint8_t seen_last;         /* labeled in the previous frame */
+    uint8_t n_alt;
+    uint32_t unseen_frames;
+    uint32_t seen_frames;
+    sk_vec3_t pos_m;           /* last observed world position */
+    sk_vec3_t vel_mps;         /* world velocity from the last observations */
+    sk_vec3_t off_m;           /* R_t: offset in the segment frame (fast filter) */
+    sk_vec3_t off_slow_m;      /* R^_t (slow filter) */
+    float var_fast;            /* isotropic variances, m^2 */
+    float var_slow;
+    float spread_own;          /* running mean squared deviation on the own segment */
+    uint8_t alt_seg[SK_ALT_SEGS];
+    sk_vec3_t alt_mean[SK_ALT_SEGS];
+    float alt_spread[SK_ALT_SEGS];
+} sk_marker_t;
+
+typedef struct {
+    uint8_t active;
+    uint8_t segment;
+    uint16_t frames;
+    int64_t first_us;
+    sk_vec3_t pos_m;
+    sk_vec3_t local_mean;
+    float local_spread;
+} sk_candidate_t;
+
+typedef struct {
+    uint32_t frames;           /* frames given to sk_tracker_step */
+    uint32_t frames_tracked;   /* frames with a published pose */
+    uint32_t bad_frames;
+    uint32_t capacity_frames;  /* rejected: too many points */
+    uint32_t time_frames;      /* rejected: time not increasing */
+    uint32_t empty_frames;
+    uint32_t nonfinite_obs;
+    uint32_t duplicate_obs;
+    uint32_t ghosts;
+    uint32_t inits;
+    uint32_t init_failures;
+    uint32_t lost_events;
+    uint32_t new_markers;
+    uint32_t segment_changes;
+    uint32_t solver_noconv;
+    uint32_t outliers_dropped;
+} sk_counters_t;
+
+typedef struct {
+    sk_status_t status;      /* SK_OK, SK_E_NOT_INITIALIZED, SK_E_LOST, SK_E_CAPACITY, SK_E_TIME, ... */
+    uint32_t flags;          /* SK_RF_* */
+    int64_t t_us;
+    uint32_t n_obs;          /* observations of the frame (<= SK_MAX_OBS) */
+    int16_t label[SK_MAX_OBS]; /* marker id or SK_LABEL_* per observation */
+    uint32_t n_labeled;
+    uint32_t n_ghosts;
+    bool pose_valid;         /* pose and joints are published only when true */
+    sk_pose_t pose;
+    sk_vec3_t joints_m[SK_MAX_JOINTS];
+    uint32_t n_joints;
+    float cost;              /* f(C_t): sum of squared residuals + limit cost, m^2 */
+    float lambda50;          /* mean f over the last SK_LAMBDA_N frames */
+    uint32_t n_markers;
+    uint8_t marker_segment[SK_MAX_MARKERS];
+} sk_result_t;
+
+/* Work areas of the initializations, one at a time. */
+typedef struct {
+    sk_vec3_t pred[SK_MAX_OBS];   /* predicted marker positions while labeling */
+    uint8_t obs_seg[SK_MAX_OBS];
+    float obs_lik[SK_MAX_OBS];
+    sk_pose_t best_pose;
+    sk_pose_t pose;
+    sk_model_t best_model;
+} sk_init_work_t;
+
+typedef struct {
+    const sk_model_t *model_ref; /* the model as given (unscaled) */
+    sk_model_t model;            /* scaled to the subject */
+    sk_params_t params;
+    uint32_t initialized;        /* 0: waiting for initialization, 1: tracking */
+    bool have_time;
+    int64_t t_prev_us;
+    float dt_s;
+    sk_pose_t pose;              /* C_t */
+    sk_pose_t pose_prev;         /* C_{t-1} */
+    sk_frames_t frames;          /* FK of pose */
+    uint32_t n_markers;
+    sk_marker_t marker[SK_MAX_MARKERS];
+    sk_candidate_t cand[SK_MAX_CANDIDATES];
+    float lambda_hist[SK_LAMBDA_N];
+    uint32_t lambda_count;
+    uint32_t lambda_pos;
+    float lambda_sum;
+    float cost_level;            /* running level of the per-marker cost */
+    uint32_t bad_run;
+    bool ext_pose_set;
+    sk_pose_t ext_pose;
+    float ext_height_m;
+    sk_counters_t count;
+    /* per-frame work */
+    uint32_t n_valid;
+    sk_vec3_t obs[SK_MAX_OBS];
+    int16_t obs_label[SK_MAX_OBS];
+    uint8_t obs_state[SK_MAX_OBS];
+    int16_t marker_obs[SK_MAX_MARKERS]; /* observation labeled to each marker this frame, or -1 */
+    int16_t rows[SK_MAX_OBS];
+    int16_t cols[SK_MAX_OBS];
+    int16_t r2c[SK_MAX_OBS];
+    int16_t tg_obs[SK_MAX_TARGETS];
+    float cost[SK_MAX_MARKERS * SK_MAX_OBS];
+    sk_assign_work_t aw;
+    sk_target_t tg[SK_MAX_TARGETS];
+    sk_solve_work_t sw;
+    sk_init_work_t iw;
+} sk_tracker_t;
+
+/* Defaults (documented in docs/algorithms.md). */
+void sk_params_default(sk_params_t *p);
+
+/*
+ * Initialize a tracker for model m (validated; kept by pointer, must outlive
+ * the tracker). p may be NULL for defaults. Returns SK_OK, SK_E_ARG or the
+ * model's validation status.
+ */
+sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_model_t *m);
+
+/*
+ * Process one frame. out is always filled (labels SK_LABEL_NONE when the
+ * frame was not processed). Returns:
+ *   SK_OK                 labels and pose published (pose_valid may still be
+ *                         false on a bad frame, flagged SK_RF_BAD_FRAME)
+ *   SK_E_NOT_INITIALIZED  waiting for a successful initialization
+ *   SK_E_LOST             tracking lost on this frame; re-initialization runs
+ *                         on the following frames
+ *   SK_E_CAPACITY         more than SK_MAX_OBS points: frame skipped
+ *   SK_E_TIME             t_us not after the previous frame: frame skipped
+ *   SK_E_ARG              NULL arguments
+ * Every status leaves the tracker usable for the next frame.
+ */
+sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *out);
+
+/*
+ * Give the tracker its first pose (SK_INIT_EXTERNAL, e.g. from ground truth
+ * to measure tracking apart from initialization). height_m scales the model
+ * (the pose is in the scaled model's terms). The next step initializes from
+ * it. Returns SK_OK, SK_E_ARG, SK_E_NONFINITE.
+ */
+sk_status_t sk_tracker_set_pose(sk_tracker_t *t, const sk_pose_t *pose, float height_m);
+
+/* Force re-initialization on the next frame (markers forgotten). */
+void sk_tracker_reset(sk_tracker_t *t);
+
+/*
+ * Segment likelihood L(s|z) in (0, 1]: how well point z fits on the skin of
+ * segment s of a posed model (docs/algorithms.md):
+ *   d = distance from z to the bone line segment, r = segment radius,
+ *   sigma = 0.5 r + 0.01 m,  L = exp(-0.5 ((d - r) / sigma)^2).
+ */
+float sk_segment_likelihood(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z);
+
+/* The most likely segment of z and its likelihood. */
+uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out);
+
+#endif /* SKELTRACK_SK_TRACKER_H */

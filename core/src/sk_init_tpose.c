@@ -1,0 +1,231 @@
+/*
+ * sk_init_tpose.c - the standing-pose start (Meyer et al.'s T-pose
+ * initialization, made tolerant of the A-pose and arms down).
+ *
+ * From one frame: the floor and the top of the cloud give the subject's
+ * height, the principal horizontal axis of the cloud gives the heading up to
+ * its sign. For every hypothesis (heading sign x arm pose x a few scales) the
+ * scaled rest model is placed on the cloud and fitted by an ICP loop: each
+ * point is attached to its most likely segment at the closest skin point,
+ * and the pose solver pulls those skin points onto the points. The
+ * hypothesis with the lowest residual wins; above init_max_rms_m the frame
+ * does not show a standing subject and the start declines.
+ */
+#include "sk_internal.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#include "skeltrack/sk_linalg.h"
+
+#define TP_ICP_ITERS 6U
+#define TP_MIN_POINTS 8U
+#define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
+#define TP_ERR_CAP_M 0.10f     /* residual cap per point in the score */
+
+static const float tp_arm_deg[3] = {0.0f, 45.0f, 90.0f};
+static const float tp_scale[3] = {0.94f, 1.0f, 1.06f};
+
+/* closest skin point of segment seg to z, in the segment's frame */
+static sk_vec3_t skin_point_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
+{
+    sk_vec3_t a;
+    sk_vec3_t b;
+    sk_vec3_t c;
+    sk_vec3_t u;
+    float tt = 0.0f;
+    sk_frames_bone(m, f, seg, &a, &b);
+    (void)sk_vec3_point_segment_dist(z, a, b, &tt);
+    c = sk_vec3_add(a, sk_vec3_scale(sk_vec3_sub(b, a), tt));
+    if (sk_vec3_normalize(sk_vec3_sub(z, c), &u) != SK_OK) {
+        u = sk_vec3(1.0f, 0.0f, 0.0f);
+    }
+    c = sk_vec3_add(c, sk_vec3_scale(u, m->seg[seg].radius_m));
+    return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
+}
+
+/* ICP fit of t->model at *pose to the valid points; returns the score. */
+static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, float *rms_out)
+{
+    sk_solve_params_t sp = t->params.solve;
+    uint32_t it;
+    uint32_t j;
+    float sum = 0.0f;
+    uint32_t n = 0U;
+    uint32_t occupied = 0U;
+    uint8_t occ[SK_MAX_SEGMENTS];
+    sp.max_iter = 5U;
+    sp.huber_m = 0.03f;
+    for (it = 0U; it < TP_ICP_ITERS; it++) {
+        uint32_t n_tg = 0U;
+        (void)sk_fk(&t->model, pose, &t->frames);
+        for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
+            if (t->obs_state[j] == SK_OBS_VALID) {
+                float lik;
+                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+                if (lik >= TP_LIK_USE) {
+                    t->tg[n_tg].segment = s;
+                    t->tg[n_tg].local_m = skin_point_local(&t->model, &t->frames, s, t->obs[j]);
+                    t->tg[n_tg].target_m = t->obs[j];
+                    t->tg[n_tg].weight = 1.0f;
+                    n_tg++;
+                }
+            }
+        }
+        if (n_tg < TP_MIN_POINTS) {
+            break;
+        }
+        (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, NULL, pose, &t->sw, NULL);
+    }
+    (void)sk_fk(&t->model, pose, &t->frames);
+    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
+        occ[j] = 0U;
+    }
+    for (j = 0U; j < t->n_valid; j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            sk_vec3_t a;
+            sk_vec3_t b;
+            float lik;
+            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            float e;
+            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
+            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
+            e = (e < TP_ERR_CAP_M) ? e : TP_ERR_CAP_M;
+            sum += e * e;
+            n++;
+            occ[s] = 1U;
+        }
+    }
+    for (j = 0U; j < t->model.n_segments; j++) {
+        occupied += occ[j];
+    }
+    if (n == 0U) {
+        *rms_out = TP_ERR_CAP_M;
+        return 1.0e9f;
+    }
+    *rms_out = sqrtf(sum / (float)n);
+    /* empty segments mean the model does not cover the cloud */
+    return (sum / (float)n) + ((0.0004f * (float)(t->model.n_segments - occupied)) / (float)t->model.n_segments);
+}
+
+sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+{
+    const sk_model_t *ref = t->model_ref;
+    float floor_z = 1.0e9f;
+    float top_z = -1.0e9f;
+    float cx = 0.0f;
+    float cy = 0.0f;
+    float cov[9] = {0.0f};
+    float ev[3];
+    float evec[9];
+    float yaw0;
+    float h0;
+    float best = 1.0e30f;
+    float best_rms = 1.0f;
+    uint32_t n = 0U;
+    uint32_t j;
+    uint32_t hs;
+    uint32_t ia;
+    uint32_t is;
+    uint32_t n_arm;
+    uint32_t n_scale;
+    bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
+    int32_t la = sk_model_find_segment(ref, "l_upperarm");
+    int32_t ra = sk_model_find_segment(ref, "r_upperarm");
+    for (j = 0U; j < t->n_valid; j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            sk_vec3_t z = t->obs[j];
+            floor_z = (z.z < floor_z) ? z.z : floor_z;
+            top_z = (z.z > top_z) ? z.z : top_z;
+            cx += z.x;
+            cy += z.y;
+            n++;
+        }
+    }
+    if (n < TP_MIN_POINTS) {
+        return SK_E_CANNOT_INIT;
+    }
+    cx /= (float)n;
+    cy /= (float)n;
+    for (j = 0U; j < t->n_valid; j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            float dx = t->obs[j].x - cx;
+            float dy = t->obs[j].y - cy;
+            cov[0] += dx * dx;
+            cov[1] += dx * dy;
+            cov[4] += dy * dy;
+        }
+    }
+    cov[3] = cov[1];
+    cov[8] = 1.0f; /* z is not used: keep the 2-D problem in the top-left block */
+    (void)sk_linalg_eig_sym3(cov, ev, evec);
+    {
+        /* the horizontal major axis: the larger of the two xy eigenvalues */
+        uint32_t k = (fabsf(evec[8]) > 0.9f) ? 1U : 0U;
+        float ax = evec[k];
+        float ay = evec[3U + k];
+        yaw0 = atan2f(ay, ax);
+    }
+    if (biped) {
+        /* the major axis is left-right: forward is perpendicular to it */
+        yaw0 -= 1.5707963f;
+        h0 = (t->params.height_m > 0.0f) ? t->params.height_m : ((top_z - floor_z) / 0.96f);
+        n_arm = ((la >= 0) && (ra >= 0)) ? 3U : 1U;
+    } else {
+        h0 = (t->params.height_m > 0.0f) ? t->params.height_m : ((top_z - floor_z) / 1.10f);
+        n_arm = 1U;
+    }
+    n_scale = (t->params.height_m > 0.0f) ? 1U : 3U;
+    if (!(h0 > 0.05f) || !(h0 < 5.0f)) {
+        return SK_E_CANNOT_INIT;
+    }
+    for (hs = 0U; hs < 2U; hs++) {
+        float yaw = yaw0 + ((hs == 0U) ? 0.0f : 3.14159265f);
+        for (ia = 0U; ia < n_arm; ia++) {
+            for (is = 0U; is < n_scale; is++) {
+                float h = h0 * ((n_scale == 1U) ? 1.0f : tp_scale[is]);
+                float rms = 1.0f;
+                float score;
+                sk_quat_t qy = sk_quat_from_axis_angle(sk_vec3(0.0f, 0.0f, 1.0f), yaw);
+                if (sk_model_scale(ref, h, &t->model) != SK_OK) {
+                    continue;
+                }
+                sk_pose_rest(&t->model, &t->iw.pose);
+                t->iw.pose.q[0] = qy;
+                if (biped && (ia > 0U)) {
+                    float a = tp_arm_deg[ia] * 0.017453293f;
+                    t->iw.pose.q[la] = sk_quat_from_rotvec(sk_vec3(a, 0.0f, 0.0f));
+                    t->iw.pose.q[ra] = sk_quat_from_rotvec(sk_vec3(-a, 0.0f, 0.0f));
+                }
+                {
+                    /* put the rest model's joint centroid on the cloud's centroid */
+                    sk_vec3_t jc = sk_vec3(0.0f, 0.0f, 0.0f);
+                    sk_vec3_t jm[SK_MAX_JOINTS];
+                    uint32_t i;
+                    (void)sk_fk(&t->model, &t->iw.pose, &t->frames);
+                    (void)sk_fk_joints(&t->model, &t->frames, jm);
+                    for (i = 0U; i < t->model.n_joints; i++) {
+                        jc = sk_vec3_add(jc, jm[i]);
+                    }
+                    jc = sk_vec3_scale(jc, 1.0f / (float)t->model.n_joints);
+                    t->iw.pose.root_m.x += cx - jc.x;
+                    t->iw.pose.root_m.y += cy - jc.y;
+                    t->iw.pose.root_m.z += floor_z - (0.02f * h);
+                }
+                score = icp_fit(t, &t->iw.pose, &rms);
+                if (score < best) {
+                    best = score;
+                    best_rms = rms;
+                    t->iw.best_pose = t->iw.pose;
+                    t->iw.best_model = t->model;
+                }
+            }
+        }
+    }
+    if (!(best < 1.0e29f) || !(best_rms <= t->params.init_max_rms_m)) {
+        return SK_E_CANNOT_INIT;
+    }
+    t->model = t->iw.best_model;
+    *pose = t->iw.best_pose;
+    return SK_OK;
+}

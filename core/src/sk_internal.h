@@ -1,0 +1,37 @@
+/*
+ * sk_internal.h - functions shared by the tracker's modules (labeling,
+ * update, initializations). Not part of the public API.
+ */
+#ifndef SKELTRACK_SK_INTERNAL_H
+#define SKELTRACK_SK_INTERNAL_H
+
+#include "skeltrack/sk_tracker.h"
+
+/* obs_state values of the per-frame work arrays */
+#define SK_OBS_VALID 0U
+#define SK_OBS_INVALID 1U
+#define SK_OBS_DUPLICATE 2U
+
+/* sk_kalman.c: the offset filters of one marker (paper VI). */
+void sk_kalman_marker_start(sk_marker_t *mk, sk_vec3_t local_m, float init_var);
+void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t local_m, float dt_s);
+/* Association statistics and the change of segment; returns true when the
+ * marker moved to another segment. */
+bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z, float dt_s);
+/* The other segments a marker on segment seg is compared with. */
+void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
+
+/* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
+void sk_label_stage_pred(sk_tracker_t *t);
+uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
+void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
+
+/* sk_init_tpose.c: standing-pose initialization; fills t->model (scaled) and
+ * *pose. SK_E_CANNOT_INIT when the frame does not show a standing subject. */
+sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose);
+
+/* sk_tracker.c: fit targets to the pose with the tracker's solver. */
+sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
+                             sk_solve_info_t *info);
+
+#endif /* SKELTRACK_SK_INTERNAL_H */

@@ -1,0 +1,180 @@
+/*
+ * sk_label.c - labeling (paper V-A): which observation is which marker.
+ *
+ * Stage 1 assigns observations to the markers seen in the previous frame,
+ * by squared distance to the position their velocity predicts (optimal
+ * assignment, gated). Stage 2 assigns the leftovers to the other markers by
+ * distance to where the current skeleton estimate puts them (reappearing
+ * markers). What is left is a ghost; a ghost that persists on the body for
+ * new_marker_s becomes a new marker (capacity permitting).
+ */
+#include "sk_internal.h"
+
+#include <math.h>
+#include <stddef.h>
+
+/* Assign rows (markers, predicted positions pred[]) to the still-unlabeled
+ * valid observations; returns the number of labels made. */
+static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows, float gate_m)
+{
+    uint32_t n_cols = 0U;
+    uint32_t i;
+    uint32_t j;
+    uint32_t made = 0U;
+    float g2 = gate_m * gate_m;
+    for (j = 0U; j < t->n_valid; j++) {
+        if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
+            t->cols[n_cols] = (int16_t)j;
+            n_cols++;
+        }
+    }
+    if ((n_rows == 0U) || (n_cols == 0U)) {
+        return 0U;
+    }
+    for (i = 0U; i < n_rows; i++) {
+        for (j = 0U; j < n_cols; j++) {
+            float d2 = sk_vec3_dist2(pred[i], t->obs[t->cols[j]]);
+            t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : g2;
+        }
+    }
+    if (sk_assign_solve(t->cost, n_rows, n_cols, t->r2c, &t->aw) == SK_OK) {
+        for (i = 0U; i < n_rows; i++) {
+            int16_t c = t->r2c[i];
+            uint32_t cj = (c >= 0) ? (uint32_t)(int32_t)c : 0U;
+            if ((c >= 0) && (t->cost[(i * n_cols) + cj] < g2)) {
+                uint32_t o = (uint32_t)t->cols[cj];
+                uint32_t mk = (uint32_t)t->rows[i];
+                t->obs_label[o] = (int16_t)mk;
+                t->marker_obs[mk] = (int16_t)o;
+                made++;
+            }
+        }
+    }
+    return made;
+}
+
+void sk_label_stage_pred(sk_tracker_t *t)
+{
+    uint32_t n_rows = 0U;
+    uint32_t m;
+    /* predicted positions live in the solver's target array for now */
+    sk_vec3_t *pred = t->iw.pred;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if ((mk->active != 0U) && (mk->seen_last != 0U)) {
+            pred[n_rows] = sk_vec3_add(mk->pos_m, sk_vec3_scale(mk->vel_mps, t->dt_s));
+            t->rows[n_rows] = (int16_t)m;
+            n_rows++;
+        }
+    }
+    (void)assign_gated(t, pred, n_rows, t->params.gate_pred_m);
+}
+
+uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
+{
+    uint32_t n_rows = 0U;
+    uint32_t m;
+    sk_vec3_t *pred = t->iw.pred;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if ((mk->active != 0U) && (t->marker_obs[m] < 0)) {
+            pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
+            t->rows[n_rows] = (int16_t)m;
+            n_rows++;
+        }
+    }
+    return assign_gated(t, pred, n_rows, t->params.gate_skel_m);
+}
+
+static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z)
+{
+    sk_vec3_t y = sk_mat3_tmulv(f->rmat[c->segment], sk_vec3_sub(z, f->pos_m[c->segment]));
+    float n = (float)c->frames; /* >= 1 */
+    sk_vec3_t d = sk_vec3_sub(y, c->local_mean);
+    c->local_mean = sk_vec3_add(c->local_mean, sk_vec3_scale(d, 1.0f / n));
+    c->local_spread += (sk_vec3_norm2(d) - c->local_spread) / n;
+    c->pos_m = z;
+}
+
+void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
+{
+    const sk_params_t *p = &t->params;
+    uint8_t matched[SK_MAX_CANDIDATES];
+    uint32_t j;
+    uint32_t k;
+    float g2 = p->gate_pred_m * p->gate_pred_m;
+    for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+        matched[k] = 0U;
+    }
+    for (j = 0U; j < t->n_valid; j++) {
+        if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
+            sk_vec3_t z = t->obs[j];
+            int32_t bk = -1;
+            float bd = g2;
+            for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+                if ((t->cand[k].active != 0U) && (matched[k] == 0U)) {
+                    float d2 = sk_vec3_dist2(z, t->cand[k].pos_m);
+                    if (d2 < bd) {
+                        bd = d2;
+                        bk = (int32_t)k;
+                    }
+                }
+            }
+            if (bk >= 0) {
+                sk_candidate_t *c = &t->cand[bk];
+                matched[bk] = 1U;
+                if (c->frames < 60000U) {
+                    c->frames++;
+                }
+                candidate_stats(c, &t->frames, z);
+                {
+                    float lik = sk_segment_likelihood(&t->model, &t->frames, c->segment, z);
+                    float age_s = (float)(t_us - c->first_us) * 1.0e-6f;
+                    if ((age_s >= p->new_marker_s) && (lik >= p->lik_min) &&
+                        (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
+                        uint32_t id = t->n_markers;
+                        sk_marker_t *mk = &t->marker[id];
+                        mk->active = 1U;
+                        mk->segment = c->segment;
+                        mk->seen_last = 0U;
+                        mk->unseen_frames = 0U;
+                        mk->seen_frames = 0U;
+                        mk->pos_m = z;
+                        mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
+                        sk_kalman_marker_start(mk, c->local_mean, p->kf_init_var);
+                        sk_kalman_marker_alts(mk, &t->model);
+                        t->n_markers++;
+                        t->obs_label[j] = (int16_t)id;
+                        t->marker_obs[id] = (int16_t)j;
+                        t->count.new_markers++;
+                        c->active = 0U;
+                    }
+                }
+            } else {
+                /* a new candidate in a free slot */
+                for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+                    if ((t->cand[k].active == 0U) && (matched[k] == 0U)) {
+                        float lik;
+                        sk_candidate_t *c = &t->cand[k];
+                        c->active = 1U;
+                        c->segment = (uint8_t)sk_segment_best(&t->model, &t->frames, z, &lik);
+                        c->frames = 1U;
+                        c->first_us = t_us;
+                        c->local_mean = sk_mat3_tmulv(t->frames.rmat[c->segment],
+                                                      sk_vec3_sub(z, t->frames.pos_m[c->segment]));
+                        c->local_spread = 0.0f;
+                        c->pos_m = z;
+                        matched[k] = 1U;
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    /* a candidate must be seen in every frame */
+    for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+        if (matched[k] == 0U) {
+            t->cand[k].active = 0U;
+        }
+    }
+}

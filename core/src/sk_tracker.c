@@ -1,0 +1,544 @@
+/*
+ * sk_tracker.c - the per-frame pipeline: frame checks, initialization,
+ * labeling, pose optimization, update step, lost-track detection and the
+ * published result. All state lives in sk_tracker_t.
+ */
+#include "sk_internal.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <string.h>
+
+void sk_params_default(sk_params_t *p)
+{
+    if (p == NULL) {
+        return;
+    }
+    p->init_method = (uint32_t)SK_INIT_TPOSE;
+    p->update = true;
+    p->gate_pred_m = 0.03f;
+    p->gate_skel_m = 0.04f;
+    p->outlier_m = 0.05f;
+    p->dup_m = 0.0005f;
+    p->new_marker_s = 0.5f;
+    p->lik_min = 0.3f;
+    p->lost_frames = 10U;
+    p->lost_min_fraction = 0.25f;
+    p->lost_cost_m = 0.04f;
+    p->kf_fast_q = 2.5e-5f;   /* (5 mm)^2 per s */
+    p->kf_fast_r = 9.0e-6f;   /* (3 mm)^2 */
+    p->kf_slow_q = 2.5e-7f;   /* (0.5 mm)^2 per s */
+    p->kf_slow_r = 1.0e-4f;   /* (10 mm)^2 */
+    p->kf_tie_r = 1.6e-5f;    /* (4 mm)^2 */
+    p->kf_init_var = 4.0e-4f; /* (20 mm)^2 */
+    p->seg_switch_ratio = 4.0f;
+    p->seg_switch_min_m = 0.015f;
+    p->seg_tau_s = 1.0f;
+    p->height_m = 0.0f;
+    p->init_max_rms_m = 0.03f;
+    sk_solve_params_default(&p->solve);
+}
+
+static bool params_ok(const sk_params_t *p)
+{
+    return (p->init_method <= (uint32_t)SK_INIT_EXTERNAL) && (p->gate_pred_m > 0.0f) &&
+           (p->gate_pred_m < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) &&
+           (p->outlier_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->lik_min >= 0.0f) &&
+           (p->lik_min <= 1.0f) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
+           (p->lost_cost_m > 0.0f) && (p->kf_fast_q >= 0.0f) && (p->kf_fast_r > 0.0f) && (p->kf_slow_q >= 0.0f) &&
+           (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
+           (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
+           (p->height_m >= 0.0f) && (p->height_m < 10.0f) && (p->init_max_rms_m > 0.0f) &&
+           (p->solve.max_iter >= 1U) && (p->solve.max_iter <= SK_SOLVE_MAX_ITER) && (p->solve.w_limit >= 0.0f) &&
+           (p->solve.w_prior > 0.0f) && (p->solve.w_prior_free > 0.0f) && (p->solve.w_prior_root > 0.0f);
+}
+
+sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_model_t *m)
+{
+    sk_status_t st;
+    if ((t == NULL) || (m == NULL)) {
+        return SK_E_ARG;
+    }
+    st = sk_model_validate(m);
+    if (st != SK_OK) {
+        return st;
+    }
+    (void)memset(t, 0, sizeof *t);
+    if (p != NULL) {
+        if (!params_ok(p)) {
+            return SK_E_ARG;
+        }
+        t->params = *p;
+    } else {
+        sk_params_default(&t->params);
+    }
+    t->model_ref = m;
+    t->model = *m;
+    sk_pose_rest(&t->model, &t->pose);
+    t->pose_prev = t->pose;
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    return SK_OK;
+}
+
+void sk_tracker_reset(sk_tracker_t *t)
+{
+    uint32_t k;
+    if (t == NULL) {
+        return;
+    }
+    t->initialized = 0U;
+    t->n_markers = 0U;
+    t->bad_run = 0U;
+    t->lambda_count = 0U;
+    t->lambda_pos = 0U;
+    t->lambda_sum = 0.0f;
+    t->cost_level = 0.0f;
+    for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+        t->cand[k].active = 0U;
+    }
+}
+
+sk_status_t sk_tracker_set_pose(sk_tracker_t *t, const sk_pose_t *pose, float height_m)
+{
+    uint32_t s;
+    if ((t == NULL) || (pose == NULL) || !(height_m > 0.01f) || !(height_m < 10.0f)) {
+        return SK_E_ARG;
+    }
+    if (!sk_vec3_isfinite(pose->root_m)) {
+        return SK_E_NONFINITE;
+    }
+    for (s = 0U; s < t->model_ref->n_segments; s++) {
+        if (isfinite(pose->q[s].w + pose->q[s].x + pose->q[s].y + pose->q[s].z) == 0) {
+            return SK_E_NONFINITE;
+        }
+    }
+    t->ext_pose = *pose;
+    t->ext_height_m = height_m;
+    t->ext_pose_set = true;
+    sk_tracker_reset(t);
+    return SK_OK;
+}
+
+sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
+                             sk_solve_info_t *info)
+{
+    sk_status_t st = sk_solve_pose(&t->model, &t->params.solve, t->tg, n_tg, prior, pose, &t->sw, info);
+    (void)sk_fk(&t->model, pose, &t->frames);
+    return st;
+}
+
+/* Copy the frame's points, rejecting non-finite ones and duplicates. */
+static uint32_t frame_prepare(sk_tracker_t *t, const sk_frame_t *in)
+{
+    uint32_t j;
+    uint32_t k;
+    uint32_t ok = 0U;
+    float d2 = t->params.dup_m * t->params.dup_m;
+    t->n_valid = in->n_obs;
+    for (j = 0U; j < in->n_obs; j++) {
+        sk_vec3_t z = sk_vec3(in->xyz[3U * j], in->xyz[(3U * j) + 1U], in->xyz[(3U * j) + 2U]);
+        t->obs[j] = z;
+        t->obs_label[j] = SK_LABEL_NONE;
+        /* 1e4 m bounds every coordinate a capture volume can give */
+        if (!sk_vec3_isfinite(z) || !(fabsf(z.x) < 1.0e4f) || !(fabsf(z.y) < 1.0e4f) || !(fabsf(z.z) < 1.0e4f)) {
+            t->obs_state[j] = SK_OBS_INVALID;
+            t->obs_label[j] = SK_LABEL_INVALID;
+            t->count.nonfinite_obs++;
+        } else {
+            t->obs_state[j] = SK_OBS_VALID;
+            for (k = 0U; k < j; k++) {
+                if ((t->obs_state[k] == SK_OBS_VALID) && !(sk_vec3_dist2(z, t->obs[k]) > d2)) {
+                    t->obs_state[j] = SK_OBS_DUPLICATE;
+                    t->obs_label[j] = SK_LABEL_DUPLICATE;
+                    t->count.duplicate_obs++;
+                    break;
+                }
+            }
+            if (t->obs_state[j] == SK_OBS_VALID) {
+                ok++;
+            }
+        }
+    }
+    return ok;
+}
+
+/* Markers from the valid points of the frame at pose (C_1 -> chi_1, zeta_1, R_1). */
+static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
+{
+    uint32_t j;
+    t->pose = *pose;
+    t->pose_prev = *pose;
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    t->n_markers = 0U;
+    for (j = 0U; j < t->n_valid; j++) {
+        if ((t->obs_state[j] == SK_OBS_VALID) && (t->n_markers < SK_MAX_MARKERS)) {
+            float lik;
+            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            if (lik >= t->params.lik_min) {
+                uint32_t id = t->n_markers;
+                sk_marker_t *mk = &t->marker[id];
+                (void)memset(mk, 0, sizeof *mk);
+                mk->active = 1U;
+                mk->segment = (uint8_t)s;
+                mk->seen_last = 1U;
+                mk->seen_frames = 1U;
+                mk->pos_m = t->obs[j];
+                sk_kalman_marker_start(mk, sk_mat3_tmulv(t->frames.rmat[s], sk_vec3_sub(t->obs[j], t->frames.pos_m[s])),
+                                       t->params.kf_init_var);
+                sk_kalman_marker_alts(mk, &t->model);
+                t->obs_label[j] = (int16_t)id;
+                t->n_markers++;
+            } else {
+                t->obs_label[j] = SK_LABEL_GHOST;
+            }
+        }
+    }
+    for (j = 0U; j < SK_MAX_CANDIDATES; j++) {
+        t->cand[j].active = 0U;
+    }
+    t->initialized = 1U;
+    t->bad_run = 0U;
+    t->lambda_count = 0U;
+    t->lambda_pos = 0U;
+    t->lambda_sum = 0.0f;
+    t->cost_level = 0.0f;
+}
+
+static sk_status_t run_init(sk_tracker_t *t, sk_pose_t *pose)
+{
+    sk_status_t st = SK_E_CANNOT_INIT;
+    switch (t->params.init_method) {
+    case (uint32_t)SK_INIT_TPOSE:
+        st = sk_init_tpose(t, pose);
+        break;
+    case (uint32_t)SK_INIT_EXTERNAL:
+        if (t->ext_pose_set) {
+            st = sk_model_scale(t->model_ref, t->ext_height_m, &t->model);
+            if (st == SK_OK) {
+                *pose = t->ext_pose;
+                t->ext_pose_set = false;
+            }
+        }
+        break;
+    default:
+        /* k-means and pose-database starts are separate modules */
+        st = SK_E_CANNOT_INIT;
+        break;
+    }
+    return st;
+}
+
+static uint32_t collect_targets(sk_tracker_t *t)
+{
+    uint32_t n = 0U;
+    uint32_t m;
+    for (m = 0U; (m < t->n_markers) && (n < SK_MAX_TARGETS); m++) {
+        int16_t o = t->marker_obs[m];
+        if (o >= 0) {
+            t->tg[n].segment = t->marker[m].segment;
+            t->tg[n].local_m = t->marker[m].off_m;
+            t->tg[n].target_m = t->obs[o];
+            t->tg[n].weight = 1.0f;
+            t->tg_obs[n] = (int16_t)m;
+            n++;
+        }
+    }
+    return n;
+}
+
+/* Drop labels whose residual after the solve exceeds outlier_m. */
+static uint32_t drop_outliers(sk_tracker_t *t)
+{
+    uint32_t m;
+    uint32_t dropped = 0U;
+    float o2 = t->params.outlier_m * t->params.outlier_m;
+    for (m = 0U; m < t->n_markers; m++) {
+        int16_t o = t->marker_obs[m];
+        if (o >= 0) {
+            sk_vec3_t p = sk_frames_point(&t->frames, t->marker[m].segment, t->marker[m].off_m);
+            if (sk_vec3_dist2(p, t->obs[o]) > o2) {
+                t->obs_label[o] = SK_LABEL_NONE;
+                t->marker_obs[m] = -1;
+                dropped++;
+            }
+        }
+    }
+    t->count.outliers_dropped += dropped;
+    return dropped;
+}
+
+static void update_markers(sk_tracker_t *t)
+{
+    uint32_t m;
+    for (m = 0U; m < t->n_markers; m++) {
+        sk_marker_t *mk = &t->marker[m];
+        int16_t o = t->marker_obs[m];
+        if (o >= 0) {
+            sk_vec3_t z = t->obs[o];
+            if ((mk->seen_last != 0U) && (t->dt_s > 0.0f)) {
+                sk_vec3_t v = sk_vec3_scale(sk_vec3_sub(z, mk->pos_m), 1.0f / t->dt_s);
+                mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 0.3f), sk_vec3_scale(v, 0.7f));
+            } else {
+                mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
+            }
+            mk->pos_m = z;
+            mk->seen_last = 1U;
+            mk->unseen_frames = 0U;
+            if (mk->seen_frames < 0x7FFFFFFFU) {
+                mk->seen_frames++;
+            }
+            if (t->params.update) {
+                uint32_t s = mk->segment;
+                sk_vec3_t y = sk_mat3_tmulv(t->frames.rmat[s], sk_vec3_sub(z, t->frames.pos_m[s]));
+                sk_kalman_marker_update(mk, &t->params, y, t->dt_s);
+                if (sk_kalman_marker_assoc(mk, t, z, t->dt_s)) {
+                    t->count.segment_changes++;
+                }
+            }
+        } else {
+            mk->seen_last = 0U;
+            if (mk->unseen_frames < 0x7FFFFFFFU) {
+                mk->unseen_frames++;
+            }
+        }
+    }
+}
+
+static float frame_cost(const sk_tracker_t *t, const sk_solve_info_t *info)
+{
+    return info->cost_data + (t->params.solve.w_limit * sk_solve_limit_cost(&t->model, &t->pose));
+}
+
+static void lambda_push(sk_tracker_t *t, float f)
+{
+    if (t->lambda_count == SK_LAMBDA_N) {
+        t->lambda_sum -= t->lambda_hist[t->lambda_pos];
+    } else {
+        t->lambda_count++;
+    }
+    t->lambda_hist[t->lambda_pos] = f;
+    t->lambda_sum += f;
+    t->lambda_pos = (t->lambda_pos + 1U) % SK_LAMBDA_N;
+    if (t->lambda_pos == 0U) {
+        /* re-sum once a window against float drift */
+        uint32_t i;
+        float s = 0.0f;
+        for (i = 0U; i < t->lambda_count; i++) {
+            s += t->lambda_hist[i];
+        }
+        t->lambda_sum = s;
+    }
+}
+
+static bool pose_is_finite(const sk_tracker_t *t)
+{
+    uint32_t s;
+    bool ok = sk_vec3_isfinite(t->pose.root_m);
+    for (s = 0U; s < t->model.n_segments; s++) {
+        ok = ok && (isfinite(t->pose.q[s].w + t->pose.q[s].x + t->pose.q[s].y + t->pose.q[s].z) != 0);
+    }
+    return ok;
+}
+
+static void publish(sk_tracker_t *t, sk_result_t *out, bool pose_ok)
+{
+    uint32_t j;
+    uint32_t m;
+    out->n_labeled = 0U;
+    out->n_ghosts = 0U;
+    for (j = 0U; j < out->n_obs; j++) {
+        int16_t l = t->obs_label[j];
+        if ((l == SK_LABEL_NONE) && (t->obs_state[j] == SK_OBS_VALID) && (t->initialized != 0U)) {
+            l = SK_LABEL_GHOST;
+        }
+        out->label[j] = l;
+        if (l >= 0) {
+            out->n_labeled++;
+        } else if (l == SK_LABEL_GHOST) {
+            out->n_ghosts++;
+        } else {
+            /* invalid, duplicate, none */
+        }
+    }
+    t->count.ghosts += out->n_ghosts;
+    out->n_markers = t->n_markers;
+    for (m = 0U; m < t->n_markers; m++) {
+        out->marker_segment[m] = t->marker[m].segment;
+    }
+    out->n_joints = t->model.n_joints;
+    out->pose_valid = pose_ok && pose_is_finite(t);
+    if (out->pose_valid) {
+        out->pose = t->pose;
+        (void)sk_fk_joints(&t->model, &t->frames, out->joints_m);
+        for (j = 0U; j < t->model.n_joints; j++) {
+            if (!sk_vec3_isfinite(out->joints_m[j])) {
+                out->pose_valid = false;
+            }
+        }
+        t->count.frames_tracked++;
+    }
+    out->lambda50 = (t->lambda_count > 0U) ? (t->lambda_sum / (float)t->lambda_count) : 0.0f;
+}
+
+static void result_clear(sk_result_t *out, int64_t t_us, uint32_t n_obs)
+{
+    uint32_t j;
+    out->status = SK_OK;
+    out->flags = 0U;
+    out->t_us = t_us;
+    out->n_obs = (n_obs <= SK_MAX_OBS) ? n_obs : 0U;
+    for (j = 0U; j < SK_MAX_OBS; j++) {
+        out->label[j] = SK_LABEL_NONE;
+    }
+    out->n_labeled = 0U;
+    out->n_ghosts = 0U;
+    out->pose_valid = false;
+    out->n_joints = 0U;
+    out->cost = 0.0f;
+    out->lambda50 = 0.0f;
+    out->n_markers = 0U;
+}
+
+static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
+{
+    sk_solve_info_t info;
+    sk_status_t st;
+    uint32_t n_tg;
+    uint32_t m;
+    uint32_t n_active = 0U;
+    uint32_t n_lab;
+    float rms = 0.0f;
+    bool bad;
+    bool pose_ok = true;
+    t->pose_prev = t->pose;
+    for (m = 0U; m < t->n_markers; m++) {
+        t->marker_obs[m] = -1;
+        n_active += t->marker[m].active;
+    }
+    /* 1. labeling from the previous frame, then the skeleton */
+    sk_label_stage_pred(t);
+    n_tg = collect_targets(t);
+    st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+    if (sk_label_stage_skeleton(t) > 0U) {
+        n_tg = collect_targets(t);
+        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+    }
+    if (drop_outliers(t) > 0U) {
+        n_tg = collect_targets(t);
+        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+    }
+    if (st == SK_E_NOCONV) {
+        t->count.solver_noconv++;
+        out->flags |= SK_RF_NOCONV;
+    } else if ((st != SK_OK) || !pose_is_finite(t)) {
+        /* the solver refused: hold the previous pose, this frame is bad */
+        t->pose = t->pose_prev;
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+        pose_ok = false;
+    } else {
+        /* converged */
+    }
+    /* new markers from persistent ghosts on the body */
+    sk_label_candidates(t, t_us);
+    /* 3. update step */
+    update_markers(t);
+    /* 4. quality and lost track */
+    n_lab = n_tg;
+    out->cost = frame_cost(t, &info);
+    if (n_lab > 0U) {
+        rms = sqrtf(info.cost_data / (float)n_lab);
+    }
+    bad = !pose_ok || (n_lab < 3U) || ((float)n_lab < (t->params.lost_min_fraction * (float)n_active)) ||
+          (rms > t->params.lost_cost_m);
+    if (!bad && (t->cost_level > 0.0f) && (rms > 0.015f) && (rms > (8.0f * t->cost_level))) {
+        bad = true;
+    }
+    if (bad) {
+        t->bad_run++;
+        t->count.bad_frames++;
+        out->flags |= SK_RF_BAD_FRAME;
+    } else {
+        t->bad_run = 0U;
+        t->cost_level = (t->cost_level > 0.0f) ? ((0.98f * t->cost_level) + (0.02f * rms)) : rms;
+        lambda_push(t, out->cost);
+    }
+    if (t->bad_run >= t->params.lost_frames) {
+        t->count.lost_events++;
+        out->flags |= SK_RF_LOST;
+        publish(t, out, false);
+        sk_tracker_reset(t);
+        return SK_E_LOST;
+    }
+    out->flags |= SK_RF_TRACKING;
+    publish(t, out, !bad);
+    return SK_OK;
+}
+
+sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *out)
+{
+    sk_status_t st = SK_OK;
+    uint32_t n_ok;
+    if ((t == NULL) || (in == NULL) || (out == NULL)) {
+        return SK_E_ARG;
+    }
+    result_clear(out, in->t_us, in->n_obs);
+    t->count.frames++;
+    if (in->n_obs > SK_MAX_OBS) {
+        t->count.capacity_frames++;
+        t->count.bad_frames++;
+        out->flags = SK_RF_BAD_FRAME;
+        out->status = SK_E_CAPACITY;
+        return SK_E_CAPACITY;
+    }
+    if ((in->n_obs > 0U) && (in->xyz == NULL)) {
+        out->status = SK_E_ARG;
+        return SK_E_ARG;
+    }
+    if (t->have_time && !(in->t_us > t->t_prev_us)) {
+        t->count.time_frames++;
+        t->count.bad_frames++;
+        out->flags = SK_RF_BAD_FRAME;
+        out->status = SK_E_TIME;
+        return SK_E_TIME;
+    }
+    if (t->have_time) {
+        float dt = (float)(in->t_us - t->t_prev_us) * 1.0e-6f;
+        t->dt_s = (dt < 0.5f) ? dt : 0.5f;
+        if (dt > 0.1f) {
+            /* a long gap: velocities mean nothing any more */
+            uint32_t m;
+            for (m = 0U; m < t->n_markers; m++) {
+                t->marker[m].seen_last = 0U;
+            }
+        }
+    } else {
+        t->dt_s = 0.01f;
+    }
+    t->t_prev_us = in->t_us;
+    t->have_time = true;
+    n_ok = frame_prepare(t, in);
+    if (n_ok == 0U) {
+        t->count.empty_frames++;
+        out->flags |= SK_RF_EMPTY;
+    }
+    if (t->initialized == 0U) {
+        sk_pose_t pose;
+        sk_pose_rest(&t->model, &pose);
+        st = (n_ok > 0U) ? run_init(t, &pose) : SK_E_CANNOT_INIT;
+        if (st == SK_OK) {
+            start_from_pose(t, &pose);
+            t->count.inits++;
+            out->flags |= SK_RF_INIT | SK_RF_TRACKING;
+            out->cost = 0.0f;
+            publish(t, out, true);
+        } else {
+            t->count.init_failures++;
+            publish(t, out, false);
+            st = SK_E_NOT_INITIALIZED;
+        }
+    } else {
+        st = track_frame(t, out, in->t_us);
+    }
+    out->status = st;
+    return st;
+}

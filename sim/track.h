@@ -1,0 +1,57 @@
+/*
+ * track.h - running a recording through the tracker the way a board would
+ * feed it (labels dropped, each frame shuffled), scoring the result, and
+ * writing its outputs. Used by `skeltrack track`, the tests and the benches.
+ */
+#ifndef SKELTRACK_SIM_TRACK_H
+#define SKELTRACK_SIM_TRACK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "eval.h"
+#include "rec.h"
+#include "skeltrack/sk_tracker.h"
+
+typedef struct {
+    const char *in;          /* recording (.c3d / .trc) */
+    const char *in_extra;    /* clutter points merged into each frame (may be NULL) */
+    const char *truth;       /* joint truth CSV (may be NULL) */
+    const char *out;         /* labeled recording (may be NULL) */
+    const char *bvh;         /* skeleton BVH (may be NULL) */
+    const char *joints;      /* joint CSV (may be NULL) */
+    const char *report;      /* REPORT.json (may be NULL) */
+    const char *init;        /* tpose | kmeans | posedb | oracle */
+    int update;              /* 1: Kalman update step on */
+    uint64_t seed;           /* shuffle seed */
+    int up;                  /* -1 auto, else axis 0..2 */
+    int up_sign;
+    double height_m;         /* 0: estimate */
+    long max_frames;         /* 0: all */
+    int quiet;
+} track_opts_t;
+
+typedef struct {
+    long frames;
+    double rate_hz;
+    long init_frame;         /* frame where tracking first started, -1 never */
+    double init_ms;          /* time of the successful initialization step */
+    long lost_events;
+    long frames_with_pose;
+    eval_label_t lab;
+    int labels_meaningful;
+    double joint_mean_m, joint_p95_m, hoof_mean_m;   /* after the first second; <0 when no truth */
+    long joint_frames;
+    double lambda_mean, lambda_max;
+    double accel_mean;       /* mean joint acceleration, m/s^2 */
+    double fps_median, p50_us, p99_us, max_us, mean_us;
+    sk_counters_t counters;
+    int n_markers;
+} track_summary_t;
+
+void track_opts_default(track_opts_t *o);
+/* 0, or -1 with a one-line reason in err. */
+int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s, char *err, size_t errlen);
+void track_summary_free(track_summary_t *s);
+
+#endif
