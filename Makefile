@@ -92,8 +92,9 @@ tests-build: cmocka
 test: tests-build
 	@SKELTRACK_DATA=$(DATA) BUILD=$(BUILD) sh tools/run_tests.sh $(TEST_BIN)
 
+# CHECK_GATES: run only these gates, e.g. make check CHECK_GATES="misra nm"
 check: cmocka
-	@sh tools/check.sh
+	@BUILD="$(BUILD)" CC="$(CC)" DATA="$(DATA)" MAKE="$(MAKE)" bash tools/check.sh $(CHECK_GATES)
 
 demo: all
 	@echo "make demo arrives with online tracking (issue: online tracking end to end)."

@@ -25,10 +25,11 @@ static bool limits_ok(const sk_segment_t *s)
 
 static bool segment_ok(const sk_model_t *m, uint32_t i)
 {
+    const sk_role_t last_role = SK_ROLE_OTHER;
     const sk_segment_t *s = &m->seg[i];
     bool ok = name_ok(s->name) && limits_ok(s) && sk_vec3_isfinite(s->offset_m) &&
               sk_vec3_isfinite(s->end_m) && (s->radius_m > 0.0f) && (s->radius_m < 10.0f) &&
-              (s->role <= (uint8_t)SK_ROLE_OTHER) && (s->side >= -1) && (s->side <= 1) &&
+              (s->role <= (uint8_t)last_role) && (s->side >= -1) && (s->side <= 1) &&
               (s->limb_level <= 3U);
     if (ok) {
         if (i == 0U) {
@@ -42,21 +43,23 @@ static bool segment_ok(const sk_model_t *m, uint32_t i)
 
 sk_status_t sk_model_validate(const sk_model_t *m)
 {
+    const sk_body_t last_body = SK_BODY_QUADRUPED;
     sk_status_t st = SK_OK;
     uint32_t i;
     uint32_t j;
     if (m == NULL) {
-        return SK_E_ARG;
+        st = SK_E_ARG;
+    } else if ((m->n_segments == 0U) || (m->n_segments > SK_MAX_SEGMENTS) || (m->n_joints == 0U) ||
+               (m->n_joints > SK_MAX_JOINTS)) {
+        st = SK_E_CAPACITY;
+    } else if (!name_ok(m->name) || !(m->height_m > 0.0f) || !(m->height_m < 100.0f) ||
+               (m->body > (uint32_t)last_body)) {
+        st = SK_E_FORMAT;
+    } else {
+        /* counts and header fine: check segments and joints below */
     }
-    if ((m->n_segments == 0U) || (m->n_segments > SK_MAX_SEGMENTS) || (m->n_joints == 0U) ||
-        (m->n_joints > SK_MAX_JOINTS)) {
-        return SK_E_CAPACITY;
-    }
-    if (!name_ok(m->name) || !(m->height_m > 0.0f) || !(m->height_m < 100.0f) ||
-        (m->body > (uint32_t)SK_BODY_QUADRUPED)) {
-        return SK_E_FORMAT;
-    }
-    for (i = 0U; (i < m->n_segments) && (st == SK_OK); i++) {
+    /* st first: it guards m == NULL and bad counts before m is read */
+    for (i = 0U; (st == SK_OK) && (i < m->n_segments); i++) {
         if (!segment_ok(m, i)) {
             st = SK_E_FORMAT;
         }
@@ -66,7 +69,7 @@ sk_status_t sk_model_validate(const sk_model_t *m)
             }
         }
     }
-    for (i = 0U; (i < m->n_joints) && (st == SK_OK); i++) {
+    for (i = 0U; (st == SK_OK) && (i < m->n_joints); i++) {
         const sk_joint_t *jt = &m->joint[i];
         if (!name_ok(jt->name) || (jt->segment < 0) || ((uint32_t)jt->segment >= m->n_segments) ||
             !sk_vec3_isfinite(jt->local_m)) {
@@ -84,36 +87,35 @@ sk_status_t sk_model_validate(const sk_model_t *m)
 sk_status_t sk_model_scale(const sk_model_t *in, float height_m, sk_model_t *out)
 {
     sk_status_t st;
-    uint32_t i;
-    float k;
     if ((in == NULL) || (out == NULL) || !(height_m > 0.01f) || !(height_m <= 10.0f)) {
-        return SK_E_ARG;
+        st = SK_E_ARG;
+    } else {
+        st = sk_model_validate(in);
     }
-    st = sk_model_validate(in);
-    if (st != SK_OK) {
-        return st;
+    if (st == SK_OK) {
+        float k = height_m / in->height_m; /* validated: in->height_m > 0 */
+        uint32_t i;
+        if (out != in) {
+            *out = *in;
+        }
+        for (i = 0U; i < out->n_segments; i++) {
+            out->seg[i].offset_m = sk_vec3_scale(out->seg[i].offset_m, k);
+            out->seg[i].end_m = sk_vec3_scale(out->seg[i].end_m, k);
+            out->seg[i].radius_m *= k;
+        }
+        for (i = 0U; i < out->n_joints; i++) {
+            out->joint[i].local_m = sk_vec3_scale(out->joint[i].local_m, k);
+        }
+        out->height_m = height_m;
     }
-    k = height_m / in->height_m; /* validated: in->height_m > 0 */
-    if (out != in) {
-        *out = *in;
-    }
-    for (i = 0U; i < out->n_segments; i++) {
-        out->seg[i].offset_m = sk_vec3_scale(out->seg[i].offset_m, k);
-        out->seg[i].end_m = sk_vec3_scale(out->seg[i].end_m, k);
-        out->seg[i].radius_m *= k;
-    }
-    for (i = 0U; i < out->n_joints; i++) {
-        out->joint[i].local_m = sk_vec3_scale(out->joint[i].local_m, k);
-    }
-    out->height_m = height_m;
-    return SK_OK;
+    return st;
 }
 
 int32_t sk_model_find_segment(const sk_model_t *m, const char *name)
 {
     int32_t r = -1;
-    uint32_t i;
     if ((m != NULL) && (name != NULL)) {
+        uint32_t i;
         for (i = 0U; (i < m->n_segments) && (i < SK_MAX_SEGMENTS) && (r < 0); i++) {
             if (strncmp(m->seg[i].name, name, SK_NAME_LEN) == 0) {
                 r = (int32_t)i;
@@ -126,8 +128,8 @@ int32_t sk_model_find_segment(const sk_model_t *m, const char *name)
 int32_t sk_model_find_joint(const sk_model_t *m, const char *name)
 {
     int32_t r = -1;
-    uint32_t i;
     if ((m != NULL) && (name != NULL)) {
+        uint32_t i;
         for (i = 0U; (i < m->n_joints) && (i < SK_MAX_JOINTS) && (r < 0); i++) {
             if (strncmp(m->joint[i].name, name, SK_NAME_LEN) == 0) {
                 r = (int32_t)i;
@@ -139,13 +141,12 @@ int32_t sk_model_find_joint(const sk_model_t *m, const char *name)
 
 void sk_pose_rest(const sk_model_t *m, sk_pose_t *pose)
 {
-    uint32_t i;
-    if ((m == NULL) || (pose == NULL)) {
-        return;
-    }
-    pose->root_m = m->seg[0].offset_m;
-    for (i = 0U; i < SK_MAX_SEGMENTS; i++) {
-        pose->q[i] = sk_quat_identity();
+    if ((m != NULL) && (pose != NULL)) {
+        uint32_t i;
+        pose->root_m = m->seg[0].offset_m;
+        for (i = 0U; i < SK_MAX_SEGMENTS; i++) {
+            pose->q[i] = sk_quat_identity();
+        }
     }
 }
 
@@ -153,14 +154,15 @@ sk_status_t sk_fk(const sk_model_t *m, const sk_pose_t *pose, sk_frames_t *out)
 {
     sk_status_t st = SK_OK;
     uint32_t i;
-    uint32_t n;
+    uint32_t n = 0U;
     if ((m == NULL) || (pose == NULL) || (out == NULL)) {
-        return SK_E_ARG;
+        st = SK_E_ARG;
+    } else if ((m->n_segments == 0U) || (m->n_segments > SK_MAX_SEGMENTS)) {
+        st = SK_E_CAPACITY;
+    } else {
+        n = m->n_segments;
     }
-    n = m->n_segments;
-    if ((n == 0U) || (n > SK_MAX_SEGMENTS)) {
-        return SK_E_CAPACITY;
-    }
+    /* n stays 0 on the errors above, so the loop is skipped */
     for (i = 0U; i < n; i++) {
         sk_quat_t q;
         if (sk_quat_normalize(pose->q[i], &q) != SK_OK) {
@@ -207,16 +209,18 @@ void sk_frames_bone(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_
 
 sk_status_t sk_fk_joints(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t *joints_m)
 {
-    uint32_t i;
+    sk_status_t st = SK_OK;
     if ((m == NULL) || (f == NULL) || (joints_m == NULL)) {
-        return SK_E_ARG;
+        st = SK_E_ARG;
+    } else {
+        uint32_t i;
+        for (i = 0U; (i < m->n_joints) && (i < SK_MAX_JOINTS); i++) {
+            int32_t s = m->joint[i].segment;
+            uint32_t su = ((s >= 0) && ((uint32_t)s < m->n_segments)) ? (uint32_t)s : 0U;
+            joints_m[i] = sk_frames_point(f, su, m->joint[i].local_m);
+        }
     }
-    for (i = 0U; (i < m->n_joints) && (i < SK_MAX_JOINTS); i++) {
-        int32_t s = m->joint[i].segment;
-        uint32_t su = ((s >= 0) && ((uint32_t)s < m->n_segments)) ? (uint32_t)s : 0U;
-        joints_m[i] = sk_frames_point(f, su, m->joint[i].local_m);
-    }
-    return SK_OK;
+    return st;
 }
 
 static float clamp_axis(float *v, float lo, float hi)
