@@ -57,7 +57,7 @@ static double now_us(void)
 
 /* Fit a pose of the model (scaled to the truth's size) to one frame of truth
  * joints: the oracle start. Returns 0 / -1. */
-static int fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, const int *col,
+int track_fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, const int *col,
                           sk_pose_t *pose, float *height_out)
 {
     static sk_solve_work_t w;
@@ -321,7 +321,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     if (prm.init_method == SK_INIT_EXTERNAL) {
         sk_pose_t pose;
         float h;
-        if (truth.n_frames < 1 || fit_truth_pose(model, &truth, 0, truth_col, &pose, &h) != 0 ||
+        if (truth.n_frames < 1 || track_fit_truth_pose(model, &truth, 0, truth_col, &pose, &h) != 0 ||
             sk_tracker_set_pose(t, &pose, h) != SK_OK) {
             snprintf(err, errlen, "%s: cannot fit the model to the first truth frame", o->truth);
             goto done;

@@ -49,6 +49,13 @@ typedef struct {
     int n_markers;
 } track_summary_t;
 
+/* Fit the model, scaled to the truth's size, to row `row` of a joint truth
+ * CSV (col[i]: the CSV column of model joint i, or -1): the oracle start.
+ * 0 / -1. */
+#include "jointcsv.h"
+int track_fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, const int *col, sk_pose_t *pose,
+                         float *height_out);
+
 void track_opts_default(track_opts_t *o);
 /* 0, or -1 with a one-line reason in err. */
 int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s, char *err, size_t errlen);

@@ -19,7 +19,9 @@
 #include "skeltrack/sk_linalg.h"
 
 #define LM_MAX_TRIES 8U
-#define LM_LAMBDA0 1.0e-3f
+#define LM_LAMBDA0 1.0e-4f
+/* predicted decreases below this (m^2: (3 um)^2) are float noise */
+#define LM_PRED_ABS_MIN 1.0e-11f
 #define LM_LAMBDA_MIN 1.0e-7f
 #define LM_LAMBDA_MAX 1.0e6f
 
@@ -309,6 +311,24 @@ static void build_normal(const sk_model_t *m, const sk_solve_params_t *p, const 
     }
 }
 
+/* -g.dx - 0.5 dx^T A dx with A given by its lower triangle. */
+static float predicted_decrease(const float *a, const float *g, const float *dx, uint32_t n)
+{
+    float lin = 0.0f;
+    float quad = 0.0f;
+    uint32_t i;
+    uint32_t j;
+    for (i = 0U; i < n; i++) {
+        float row = 0.0f;
+        lin += g[i] * dx[i];
+        for (j = 0U; j < i; j++) {
+            row += a[(i * n) + j] * dx[j];
+        }
+        quad += dx[i] * ((2.0f * row) + (a[(i * n) + i] * dx[i]));
+    }
+    return -lin - (0.5f * quad);
+}
+
 static void apply_step(const sk_model_t *m, const sk_frames_t *f, const sk_pose_t *x, const float *dx,
                        sk_pose_t *out)
 {
@@ -400,7 +420,7 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
         float new_cost = cost;
         float new_data = data;
         build_normal(m, p, tg, n_tg, prior, pose, w, n);
-        for (tries = 0U; (tries < LM_MAX_TRIES) && !accepted; tries++) {
+        for (tries = 0U; (tries < LM_MAX_TRIES) && !accepted && !converged; tries++) {
             uint32_t i;
             sk_status_t cs;
             (void)memcpy(w->fac, w->jtj, sizeof(float) * n * n);
@@ -410,19 +430,29 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
             }
             cs = sk_linalg_spd_solve(w->fac, n, w->dx, w->dx);
             if (cs == SK_OK) {
-                apply_step(m, &w->frames, pose, w->dx, &w->trial);
-                (void)sk_fk(m, &w->trial, tf);
-                new_cost = eval_cost(m, p, tg, n_tg, prior, &w->trial, tf, w->constrained, NULL, &new_data);
-                if (new_cost < cost) {
-                    accepted = true;
+                /* the decrease the quadratic model predicts for this step */
+                float pred = predicted_decrease(w->jtj, w->g, w->dx, n);
+                if (!(pred > (p->tol_cost_rel * cost)) || !(pred > LM_PRED_ABS_MIN)) {
+                    converged = true; /* nothing left worth a step at float precision */
+                } else {
+                    apply_step(m, &w->frames, pose, w->dx, &w->trial);
+                    (void)sk_fk(m, &w->trial, tf);
+                    new_cost = eval_cost(m, p, tg, n_tg, prior, &w->trial, tf, w->constrained, NULL, &new_data);
+                    if (new_cost < cost) {
+                        accepted = true;
+                    }
                 }
             }
-            if (!accepted) {
-                lambda = (lambda * 4.0f < LM_LAMBDA_MAX) ? (lambda * 4.0f) : LM_LAMBDA_MAX;
+            if (!accepted && !converged) {
+                lambda = ((lambda * 4.0f) < LM_LAMBDA_MAX) ? (lambda * 4.0f) : LM_LAMBDA_MAX;
             }
         }
         if (!accepted) {
-            converged = true; /* no step improves: a (local) minimum at this precision */
+            /* no step improved: a minimum at this precision, unless the
+             * damping can still grow (then the next iteration tries on) */
+            if (converged || !(lambda < LM_LAMBDA_MAX)) {
+                converged = true;
+            }
         } else {
             float maxstep = 0.0f;
             uint32_t i;
@@ -434,7 +464,7 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
             *pose = w->trial;
             w->frames = *tf;
             cost = eval_cost(m, p, tg, n_tg, prior, pose, &w->frames, w->constrained, w->rw, &data);
-            lambda = (lambda / 3.0f > LM_LAMBDA_MIN) ? (lambda / 3.0f) : LM_LAMBDA_MIN;
+            lambda = ((lambda / 3.0f) > LM_LAMBDA_MIN) ? (lambda / 3.0f) : LM_LAMBDA_MIN;
             if ((maxstep < p->tol_step) || (dec <= (p->tol_cost_rel * (cost + 1.0e-12f)))) {
                 converged = true;
             }
