@@ -1,0 +1,164 @@
+/*
+ * synth_markers.c - free marker placement, as in the paper: no fixed marker
+ * set, markers at random skin positions of the segments (offset from the
+ * bone line by about the segment's soft-tissue radius, random around and
+ * along it), at least one on the head and on each foot, the rest spread over
+ * the segments by skin area.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "synth_internal.h"
+
+/* Wobble factor of a segment: soft tissue over thighs and the trunk moves
+ * most, over the distal limb and the skull least (Camomilla et al. 2017,
+ * Leardini et al. 2005 for humans; Schwencke et al. 2012 for horses). */
+static double wobble_factor(const sk_segment_t *s)
+{
+    if (s->role == (uint8_t)SK_ROLE_HEAD) {
+        return 0.5;
+    }
+    if (s->role == (uint8_t)SK_ROLE_TRUNK) {
+        return 1.5;
+    }
+    if (s->role == (uint8_t)SK_ROLE_NECK) {
+        return 1.0;
+    }
+    switch (s->limb_level) {
+    case 1: return 1.5;
+    case 2: return 1.0;
+    case 3: return 0.4;
+    default: return 1.0;
+    }
+}
+
+static sk_vec3_t any_perp(sk_vec3_t d)
+{
+    sk_vec3_t r = fabsf(d.z) < 0.9f ? sk_vec3(0.0f, 0.0f, 1.0f) : sk_vec3(1.0f, 0.0f, 0.0f);
+    sk_vec3_t p = sk_vec3_cross(d, r);
+    (void)sk_vec3_normalize(p, &p);
+    return p;
+}
+
+int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
+{
+    const sk_model_t *m = &out->model;
+    const int K = out->n_markers;
+    const int quad = m->body == (uint32_t)SK_BODY_QUADRUPED;
+    int count[SK_MAX_SEGMENTS];
+    double w[SK_MAX_SEGMENTS];
+    double wsum = 0.0;
+    int used = 0;
+    uint32_t s;
+    int k;
+    synth_rng_t g;
+    synth_rng_t gs;
+
+    synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MARKERS);
+    synth_rng_seed(&gs, out->params.seed, SYNTH_STREAM_SHIFT);
+    memset(count, 0, sizeof count);
+    for (s = 0; s < m->n_segments; s++) {
+        double L = (double)sk_vec3_norm(m->seg[s].end_m);
+        w[s] = 2.0 * SYNTH_PI * (double)m->seg[s].radius_m * (L > 0.02 ? L : 0.02);
+        wsum += w[s];
+    }
+    if ((uint32_t)K >= m->n_segments) {
+        for (s = 0; s < m->n_segments; s++) {
+            count[s] = 1;
+        }
+        used = (int)m->n_segments;
+    } else {
+        /* the head and each foot first (the k-means initialization needs them) */
+        for (s = 0; s < m->n_segments && used < K; s++) {
+            if (m->seg[s].role == (uint8_t)SK_ROLE_HEAD) {
+                count[s] = 1;
+                used++;
+            }
+        }
+        for (s = 0; s < m->n_segments && used < K; s++) {
+            if (m->seg[s].limb_level == 3U && m->seg[s].role == (uint8_t)SK_ROLE_HINDLIMB) {
+                count[s] = 1;
+                used++;
+            }
+        }
+        for (s = 0; s < m->n_segments && used < K && quad; s++) {
+            if (m->seg[s].limb_level == 3U && m->seg[s].role == (uint8_t)SK_ROLE_FORELIMB) {
+                count[s] = 1;
+                used++;
+            }
+        }
+    }
+    /* the rest by skin area: each marker goes to a segment drawn with
+     * probability proportional to area / (1 + markers already there), which
+     * spreads them by size without piling onto the trunk */
+    while (used < K) {
+        double sc[SK_MAX_SEGMENTS];
+        double tot = 0.0;
+        double r;
+        for (s = 0; s < m->n_segments; s++) {
+            sc[s] = w[s] / (1.0 + 0.5 * (double)count[s]);
+            tot += sc[s];
+        }
+        r = synth_rng_uniform(&g) * tot;
+        for (s = 0; s + 1U < m->n_segments && r >= sc[s]; s++) {
+            r -= sc[s];
+        }
+        count[s]++;
+        used++;
+    }
+    k = 0;
+    for (s = 0; s < m->n_segments; s++) {
+        const sk_segment_t *sg = &m->seg[s];
+        int c;
+        for (c = 0; c < count[s]; c++) {
+            synth_marker_t *mk = &out->markers[k];
+            sk_vec3_t d;
+            sk_vec3_t e1, e2, nrm;
+            double t, th, rad;
+            int tries;
+            double L = (double)sk_vec3_norm(sg->end_m);
+            if (sk_vec3_normalize(sg->end_m, &d) != SK_OK) {
+                d = sk_vec3(0.0f, 0.0f, 1.0f);
+            }
+            e1 = any_perp(d);
+            e2 = sk_vec3_cross(d, e1);
+            nrm = e1;
+            t = 0.5;
+            for (tries = 0; tries < 64; tries++) {
+                th = synth_rng_range(&g, 0.0, 2.0 * SYNTH_PI);
+                t = synth_rng_range(&g, 0.12, 0.88);
+                nrm = sk_vec3_add(sk_vec3_scale(e1, (float)cos(th)), sk_vec3_scale(e2, (float)sin(th)));
+                /* trunk markers of a quadruped sit on the back and flanks:
+                 * nobody fixes a marker under the belly */
+                if (!(quad && sg->role == (uint8_t)SK_ROLE_TRUNK && nrm.z < -0.35f)) {
+                    break;
+                }
+            }
+            rad = (double)sg->radius_m * synth_rng_range(&g, 0.9, 1.1);
+            mk->segment = (int)s;
+            mk->normal = nrm;
+            mk->local_m = sk_vec3_add(sk_vec3_scale(d, (float)(t * L)), sk_vec3_scale(nrm, (float)rad));
+            {
+                /* tangential shift direction: a random mix of along-bone and around-bone */
+                double a = synth_rng_range(&gs, 0.0, 2.0 * SYNTH_PI);
+                sk_vec3_t tan2 = sk_vec3_cross(nrm, d);
+                sk_vec3_t sd = sk_vec3_add(sk_vec3_scale(d, (float)cos(a)), sk_vec3_scale(tan2, (float)sin(a)));
+                (void)sk_vec3_normalize(sd, &mk->shift_dir);
+                /* about a third of the markers slide by up to the full
+                 * amount, the rest stay within 15 % of it */
+                mk->shift_max_m = out->params.shift_mm * 1e-3 *
+                                  (synth_rng_uniform(&gs) < 0.33 ? synth_rng_range(&gs, 0.5, 1.0)
+                                                                 : synth_rng_range(&gs, 0.0, 0.15));
+            }
+            mk->wobble_max_m = out->params.wobble_mm * 1e-3 * wobble_factor(sg);
+            snprintf(mk->label, sizeof mk->label, "M%02d_%s", k + 1, sg->name);
+            k++;
+        }
+    }
+    if (k != K) {
+        snprintf(err, errlen, "internal: placed %d of %d markers", k, K);
+        return -1;
+    }
+    return 0;
+}

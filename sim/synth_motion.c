@@ -1,0 +1,1402 @@
+/*
+ * synth_motion.c - truth motion of the synthetic generator.
+ *
+ * Quadrupeds: a gait engine places hoof targets on the floor (stance hoofs
+ * stay where they landed; swing hoofs travel to a landing point predicted
+ * under the hip) and a two-link sagittal leg IK with abduction turns them
+ * into joint rotations; the trunk is driven by speed, heading (steering
+ * between waypoints inside the 3 x 5 m barn) and small gait-locked
+ * oscillations; neck and head follow posture targets (normal, grazing,
+ * raised, shaking). Bipeds: joint-angle curves per activity, crossfaded, with
+ * the root height from floor contact and the horizontal root from anchoring
+ * the stance foot. A BVH capture can drive a biped by direction matching.
+ * Every rotation passes sk_model_clamp_rotvec, so the model's limits hold.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bvh_read.h"
+#include "synth_internal.h"
+
+#define BARN_HX 2.5 /* barn half extents (x 5 m, y 3 m) */
+#define BARN_HY 1.5
+#define GRAV 9.81
+
+/* ---- small helpers ------------------------------------------------------ */
+
+static double wrap_pi(double a)
+{
+    while (a > SYNTH_PI) {
+        a -= 2.0 * SYNTH_PI;
+    }
+    while (a < -SYNTH_PI) {
+        a += 2.0 * SYNTH_PI;
+    }
+    return a;
+}
+
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static sk_quat_t qaxis(int axis, double ang)
+{
+    sk_vec3_t a = sk_vec3(axis == 0 ? 1.0f : 0.0f, axis == 1 ? 1.0f : 0.0f, axis == 2 ? 1.0f : 0.0f);
+    return sk_quat_from_axis_angle(a, (float)ang);
+}
+
+/* Clamp a local rotation into the segment's limits; adds the excess. */
+static sk_quat_t clamp_q(const sk_model_t *m, int seg, sk_quat_t q, double *excess)
+{
+    sk_vec3_t rv = sk_quat_to_rotvec(q);
+    float ex = sk_model_clamp_rotvec(m, (uint32_t)seg, &rv);
+    if (excess != NULL) {
+        *excess += (double)ex;
+    }
+    return sk_quat_from_rotvec(rv);
+}
+
+static sk_quat_t rv_q(const sk_model_t *m, int seg, double x, double y, double z, double *excess)
+{
+    sk_vec3_t rv = sk_vec3((float)x, (float)y, (float)z);
+    float ex = sk_model_clamp_rotvec(m, (uint32_t)seg, &rv);
+    if (excess != NULL) {
+        *excess += (double)ex;
+    }
+    return sk_quat_from_rotvec(rv);
+}
+
+/* Filtered noise: a first-order low-pass of white noise, unit variance. */
+typedef struct {
+    double v;
+} lpn_t;
+
+static double lpn_step(lpn_t *n, synth_rng_t *g, double dt, double tau)
+{
+    double a = dt / (tau + dt);
+    n->v += a * (synth_rng_gauss(g) * sqrt((2.0 - a) / a) - n->v);
+    return n->v;
+}
+
+static double approach(double v, double target, double max_step)
+{
+    if (v < target - max_step) {
+        return v + max_step;
+    }
+    if (v > target + max_step) {
+        return v - max_step;
+    }
+    return target;
+}
+
+/* ---- quadruped ---------------------------------------------------------- */
+
+enum { ACT_STAND = 0, ACT_WALK, ACT_TROT, ACT_TURN, ACT_GRAZE, ACT_HEADUP, ACT_SHAKE, ACT_COUNT };
+
+typedef struct {
+    int type;
+    double dur_s;
+} act_t;
+
+#define MAX_ACTS 4096
+
+typedef struct {
+    int upper, lower, foot, parent;
+    int hoof_joint;
+    int fore;
+    sk_vec3_t hoof_local;   /* in the foot frame */
+    sk_vec3_t neutral_body; /* rest hoof position relative to the root, root frame */
+    /* gait state */
+    int swing;
+    sk_vec3_t planted;
+    sk_vec3_t p0;
+    double u;
+    double dur;
+    int prev_in_stance;
+    double phase_off;
+    double stance_s;
+    double ang[3];  /* last IK solution (warm start) */
+} leg_t;
+
+/* Gait tables: touchdown offsets (fraction of the cycle) for lf rf lh rh.
+ * Lateral-sequence walk (Hildebrand 1965/1989): LH, LF, RH, RF, 25 % apart.
+ * Trot: diagonal pairs LF+RH and RF+LH half a cycle apart. */
+static const double walk_off[4] = {0.25, 0.75, 0.0, 0.5};
+static const double trot_off[4] = {0.5, 0.0, 0.0, 0.5};
+
+typedef struct {
+    double freq_hz, duty, speed, swing_h, bob;
+} gait_t;
+
+static int build_schedule(int motion_kind, double seconds, synth_rng_t *g, act_t *acts, int *n)
+{
+    double t = 0.0;
+    int k = 0;
+    int prev = ACT_STAND;
+    while (t < seconds + 1.0 && k < MAX_ACTS) {
+        act_t a;
+        switch (motion_kind) {
+        case ACT_COUNT: { /* mixed: a plausible Markov chain of activities */
+            static const int next_of[ACT_COUNT][4] = {
+                {ACT_WALK, ACT_GRAZE, ACT_HEADUP, ACT_WALK},   /* after stand */
+                {ACT_STAND, ACT_TROT, ACT_TURN, ACT_GRAZE},    /* after walk */
+                {ACT_WALK, ACT_WALK, ACT_WALK, ACT_STAND},     /* after trot */
+                {ACT_WALK, ACT_STAND, ACT_WALK, ACT_TROT},     /* after turn */
+                {ACT_HEADUP, ACT_WALK, ACT_SHAKE, ACT_GRAZE},  /* after graze */
+                {ACT_SHAKE, ACT_WALK, ACT_GRAZE, ACT_STAND},   /* after headup */
+                {ACT_STAND, ACT_WALK, ACT_GRAZE, ACT_HEADUP}}; /* after shake */
+            a.type = k == 0 ? ACT_STAND : next_of[prev][synth_rng_int(g, 4)];
+            break;
+        }
+        case ACT_HEADUP + 100: /* stop-start */
+            a.type = (k % 2 == 0) ? ACT_WALK : ACT_STAND;
+            break;
+        default:
+            a.type = motion_kind;
+            break;
+        }
+        switch (a.type) {
+        case ACT_STAND: a.dur_s = synth_rng_range(g, 1.5, 4.0); break;
+        case ACT_WALK: a.dur_s = synth_rng_range(g, 4.0, 9.0); break;
+        case ACT_TROT: a.dur_s = synth_rng_range(g, 2.0, 3.5); break;
+        case ACT_TURN: a.dur_s = synth_rng_range(g, 3.0, 6.0); break;
+        case ACT_GRAZE: a.dur_s = synth_rng_range(g, 4.0, 8.0); break;
+        case ACT_HEADUP: a.dur_s = synth_rng_range(g, 2.0, 4.0); break;
+        default: a.dur_s = synth_rng_range(g, 1.0, 2.0); break;
+        }
+        if (motion_kind != ACT_COUNT && motion_kind != ACT_HEADUP + 100) {
+            a.dur_s = seconds + 2.0; /* one activity for the whole recording */
+        }
+        acts[k++] = a;
+        t += a.dur_s;
+        prev = a.type;
+    }
+    *n = k;
+    return 0;
+}
+
+static sk_vec3_t quat_apply(sk_quat_t q, sk_vec3_t v) { return sk_quat_rotate(q, v); }
+
+/* Box-constrained damped Gauss-Newton on the planar three-joint chain
+ * rot(a1)[k + rot(a2)[l + rot(a3) h]] -> (ax, az), foot pitch sum -> pref.
+ * Returns the final cost; ang is in/out. */
+static double chain_gn(const sk_vec3_t k, const sk_vec3_t l, const sk_vec3_t h, double axp, double azp,
+                       double pref, const double lo[3], const double hi[3], double ang[3])
+{
+    const double wf = 0.03 * 0.03; /* 3 cm of hoof error per radian of foot pitch */
+    double cost = 0.0;
+    int it, i;
+    for (it = 0; it < 16; it++) {
+        double c1 = cos(ang[0]), s1 = sin(ang[0]);
+        double c12 = cos(ang[0] + ang[1]), s12 = sin(ang[0] + ang[1]);
+        double c123 = cos(ang[0] + ang[1] + ang[2]), s123 = sin(ang[0] + ang[1] + ang[2]);
+        /* rot(a)(x,z) = (c x + s z, -s x + c z) */
+        double kx = c1 * (double)k.x + s1 * (double)k.z, kz = -s1 * (double)k.x + c1 * (double)k.z;
+        double lx = c12 * (double)l.x + s12 * (double)l.z, lz = -s12 * (double)l.x + c12 * (double)l.z;
+        double hx = c123 * (double)h.x + s123 * (double)h.z, hz = -s123 * (double)h.x + c123 * (double)h.z;
+        double px = kx + lx + hx, pz = kz + lz + hz;
+        double ex = axp - px, ez = azp - pz;
+        double ef = pref - (ang[0] + ang[1] + ang[2]);
+        const double wr = 1e-5;
+        double J[2][3];
+        double A[3][3], g[3], d[3];
+        int r, c;
+        cost = ex * ex + ez * ez + wf * ef * ef;
+        if (it == 15) {
+            break;
+        }
+        /* d/da of a rotated vector v' is (v'.z, -v'.x) */
+        J[0][0] = pz; J[1][0] = -px;
+        J[0][1] = lz + hz; J[1][1] = -(lx + hx);
+        J[0][2] = hz; J[1][2] = -hx;
+        for (r = 0; r < 3; r++) {
+            for (c = 0; c < 3; c++) {
+                A[r][c] = J[0][r] * J[0][c] + J[1][r] * J[1][c] + wf + (r == c ? wr : 0.0);
+            }
+            g[r] = J[0][r] * ex + J[1][r] * ez + wf * ef;
+        }
+        {
+            double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
+                         A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+            int q;
+            if (!(fabs(det) > 1e-18)) {
+                break;
+            }
+            for (q = 0; q < 3; q++) {
+                double M[3][3];
+                memcpy(M, A, sizeof M);
+                for (r = 0; r < 3; r++) {
+                    M[r][q] = g[r];
+                }
+                d[q] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+                        M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                        M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+            }
+        }
+        for (i = 0; i < 3; i++) {
+            ang[i] = clampd(ang[i] + clampd(d[i], -0.4, 0.4), lo[i], hi[i]);
+        }
+    }
+    return cost;
+}
+
+/* Leg IK: set q[upper], q[lower], q[foot] so that the hoof reaches target,
+ * the foot preferring world pitch foot_pitch (about the heading's y axis).
+ * Abduction about x points the leg plane at the target; in that plane a
+ * box-constrained damped Gauss-Newton on the three flexion angles (planar
+ * chain, analytic Jacobian) keeps every angle inside the model's limits. */
+static void leg_ik(const sk_model_t *m, leg_t *L, const sk_frames_t *fr, sk_vec3_t target,
+                   double heading, double foot_pitch, sk_pose_t *pose, double *excess)
+{
+    sk_quat_t qp = fr->rot[L->parent];
+    sk_vec3_t H = fr->pos_m[L->upper];
+    sk_vec3_t k = m->seg[L->lower].offset_m;
+    sk_vec3_t l = m->seg[L->foot].offset_m;
+    sk_vec3_t h = L->hoof_local;
+    sk_vec3_t a = quat_apply(sk_quat_conj(qp), sk_vec3_sub(target, H));
+    double y0 = (double)(k.y + l.y + h.y);
+    double ab = atan2((double)a.y - y0, -(double)a.z);
+    sk_quat_t qab;
+    sk_vec3_t ap;
+    double ang[3] = {0.0, 0.0, 0.0};
+    double lo[3], hi[3];
+    double pitch_p;
+    double pref;
+    int seg3[3];
+    int i;
+    sk_quat_t qu, ql, qf;
+    seg3[0] = L->upper;
+    seg3[1] = L->lower;
+    seg3[2] = L->foot;
+    for (i = 0; i < 3; i++) {
+        lo[i] = (double)m->seg[seg3[i]].lim_lo_rad.y;
+        hi[i] = (double)m->seg[seg3[i]].lim_hi_rad.y;
+    }
+    ab = clampd(ab, (double)m->seg[L->upper].lim_lo_rad.x, (double)m->seg[L->upper].lim_hi_rad.x);
+    qab = qaxis(0, ab);
+    ap = quat_apply(sk_quat_conj(qab), a);
+    {
+        /* the parent's pitch relative to the heading */
+        sk_vec3_t xa = quat_apply(qp, sk_vec3(1.0f, 0.0f, 0.0f));
+        double hor = (double)xa.x * cos(heading) + (double)xa.y * sin(heading);
+        pitch_p = -atan2((double)xa.z, hor);
+    }
+    pref = foot_pitch - pitch_p;
+    {
+        /* starts: last frame's solution, and the rigid leg swung onto the
+         * target (a pendulum); keep the better */
+        double best = 1e30;
+        double st[2][3];
+        int si;
+        double th_rest = atan2((double)(k.z + l.z + h.z), (double)(k.x + l.x + h.x));
+        double th_t = atan2((double)ap.z, (double)ap.x);
+        memcpy(st[0], L->ang, sizeof st[0]);
+        st[1][0] = wrap_pi(th_rest - th_t);
+        st[1][1] = 0.0;
+        st[1][2] = pref - st[1][0];
+        for (si = 0; si < 2; si++) {
+            double t3[3];
+            double c;
+            for (i = 0; i < 3; i++) {
+                t3[i] = clampd(st[si][i], lo[i], hi[i]);
+            }
+            c = chain_gn(k, l, h, (double)ap.x, (double)ap.z, pref, lo, hi, t3);
+            if (c < best) {
+                best = c;
+                memcpy(ang, t3, sizeof t3);
+            }
+        }
+        memcpy(L->ang, ang, sizeof L->ang);
+    }
+    qu = clamp_q(m, L->upper, sk_quat_mul(qab, qaxis(1, ang[0])), excess);
+    ql = clamp_q(m, L->lower, qaxis(1, ang[1]), excess);
+    qf = clamp_q(m, L->foot, qaxis(1, ang[2]), excess);
+    pose->q[L->upper] = qu;
+    pose->q[L->lower] = ql;
+    pose->q[L->foot] = qf;
+}
+
+static int find_seg(const sk_model_t *m, const char *name, char *err, size_t errlen)
+{
+    int32_t s = sk_model_find_segment(m, name);
+    if (s < 0) {
+        snprintf(err, errlen, "model %s has no segment '%s' (needed by the quadruped motion)", m->name, name);
+    }
+    return (int)s;
+}
+
+static int quadruped(synth_result_t *out, char *err, size_t errlen)
+{
+    static const char *const pre[4] = {"lf", "rf", "lh", "rh"};
+    const sk_model_t *m = &out->model;
+    const double dt = 1.0 / out->rate_hz;
+    const double s = (double)m->height_m / 0.70; /* size relative to the reference ewe */
+    const double sq = sqrt(s);
+    synth_rng_t g;
+    act_t *acts;
+    int n_acts = 0;
+    int ai = 0;
+    double act_t0 = 0.0;
+    leg_t leg[4];
+    int pelvis = 0, lumbar, thoracic, neck, head;
+    sk_pose_t pose;
+    sk_frames_t fr;
+    gait_t gaits[2];
+    double graze_neck = 0.0, graze_head = 0.0;
+    double x, y, heading, v = 0.0, yaw_rate = 0.0, phase = 0.0;
+    double wx, wy;
+    double neck_p = 0.0, head_p = 0.0, drop = 0.0;
+    double turn_sign = 1.0;
+    double pitch_corr = 0.0;
+    double cx_body = 0.0;
+    lpn_t n_look = {0.0}, n_sway = {0.0}, n_sway2 = {0.0}, n_tilt = {0.0};
+    double excess = 0.0;
+    double shake_t = 0.0;
+    int kind;
+    int i;
+    long f;
+    double rest_z;
+
+    lumbar = find_seg(m, "lumbar", err, errlen);
+    thoracic = find_seg(m, "thoracic", err, errlen);
+    neck = find_seg(m, "neck", err, errlen);
+    head = find_seg(m, "head", err, errlen);
+    if (lumbar < 0 || thoracic < 0 || neck < 0 || head < 0) {
+        return -1;
+    }
+    sk_pose_rest(m, &pose);
+    (void)sk_fk(m, &pose, &fr);
+    rest_z = (double)pose.root_m.z;
+    for (i = 0; i < 4; i++) {
+        char nm[SK_NAME_LEN + 8];
+        leg_t *L = &leg[i];
+        memset(L, 0, sizeof *L);
+        snprintf(nm, sizeof nm, "%s_upper", pre[i]);
+        L->upper = find_seg(m, nm, err, errlen);
+        snprintf(nm, sizeof nm, "%s_lower", pre[i]);
+        L->lower = find_seg(m, nm, err, errlen);
+        snprintf(nm, sizeof nm, "%s_foot", pre[i]);
+        L->foot = find_seg(m, nm, err, errlen);
+        if (L->upper < 0 || L->lower < 0 || L->foot < 0) {
+            return -1;
+        }
+        L->parent = (int)m->seg[L->upper].parent;
+        L->fore = i < 2;
+        snprintf(nm, sizeof nm, "%s_hoof", pre[i]);
+        L->hoof_joint = (int)sk_model_find_joint(m, nm);
+        L->hoof_local = (L->hoof_joint >= 0 && m->joint[L->hoof_joint].segment == L->foot)
+                            ? m->joint[L->hoof_joint].local_m
+                            : m->seg[L->foot].end_m;
+        L->neutral_body = sk_vec3_sub(sk_frames_point(&fr, (uint32_t)L->foot, L->hoof_local), pose.root_m);
+        cx_body += 0.25 * (double)L->neutral_body.x;
+    }
+    /* x, y below are the body centre (between hips and shoulders): the body
+     * turns about it, not about the pelvis */
+    for (i = 0; i < 4; i++) {
+        leg[i].neutral_body.x -= (float)cx_body;
+    }
+    /* Grazing posture: neck (and head) pitched down until the muzzle is a
+     * few cm above the floor, within the limits (bisection on the model). */
+    {
+        int hj = (int)sk_model_find_joint(m, "head_end");
+        double lo = 0.0, hi = clampd((double)m->seg[neck].lim_hi_rad.y, 0.0, 1.3);
+        int it;
+        for (it = 0; it < 40 && hj >= 0; it++) {
+            double mid = 0.5 * (lo + hi);
+            sk_vec3_t js[SK_MAX_JOINTS];
+            sk_pose_t p2;
+            sk_frames_t f2;
+            sk_pose_rest(m, &p2);
+            p2.q[neck] = rv_q(m, neck, 0.0, mid, 0.0, NULL);
+            p2.q[head] = rv_q(m, head, 0.0, 0.45 * mid, 0.0, NULL);
+            (void)sk_fk(m, &p2, &f2);
+            (void)sk_fk_joints(m, &f2, js);
+            if ((double)js[hj].z > 0.05 * s) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        graze_neck = 0.5 * (lo + hi);
+        graze_head = 0.45 * graze_neck;
+    }
+    gaits[0].freq_hz = 1.0 / sq; /* sheep walk ~1 Hz, duty 0.65 */
+    gaits[0].duty = 0.65;
+    gaits[0].speed = 0.60 * sq;
+    gaits[0].swing_h = 0.05 * s;
+    gaits[0].bob = 0.008 * s;
+    gaits[1].freq_hz = 2.0 / sq; /* trot ~2 Hz, duty 0.45 */
+    gaits[1].duty = 0.45;
+    gaits[1].speed = 1.40 * sq;
+    gaits[1].swing_h = 0.07 * s;
+    gaits[1].bob = 0.015 * s;
+
+    synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MOTION);
+    acts = malloc(sizeof(act_t) * MAX_ACTS);
+    if (acts == NULL) {
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    {
+        const char *mo = out->params.motion;
+        kind = strcmp(mo, "stand") == 0       ? ACT_STAND
+               : strcmp(mo, "walk") == 0      ? ACT_WALK
+               : strcmp(mo, "trot") == 0      ? ACT_TROT
+               : strcmp(mo, "turn") == 0      ? ACT_TURN
+               : strcmp(mo, "graze") == 0     ? ACT_GRAZE
+               : strcmp(mo, "headup") == 0    ? ACT_HEADUP
+               : strcmp(mo, "headshake") == 0 ? ACT_SHAKE
+               : strcmp(mo, "stopstart") == 0 ? ACT_HEADUP + 100
+                                              : ACT_COUNT;
+    }
+    (void)build_schedule(kind, out->params.seconds, &g, acts, &n_acts);
+    x = synth_rng_range(&g, -1.0, 1.0);
+    y = synth_rng_range(&g, -0.5, 0.5);
+    heading = synth_rng_range(&g, -SYNTH_PI, SYNTH_PI);
+    wx = synth_rng_range(&g, -BARN_HX + 0.8, BARN_HX - 0.8);
+    wy = synth_rng_range(&g, -BARN_HY + 0.7, BARN_HY - 0.7);
+    turn_sign = synth_rng_uniform(&g) < 0.5 ? -1.0 : 1.0;
+    /* plant the feet under the hips */
+    for (i = 0; i < 4; i++) {
+        sk_quat_t qh = qaxis(2, heading);
+        sk_vec3_t nb = quat_apply(qh, leg[i].neutral_body);
+        leg[i].planted = sk_vec3((float)x + nb.x, (float)y + nb.y, 0.0f);
+        leg[i].prev_in_stance = 1;
+    }
+
+    for (f = 0; f < out->n_frames; f++) {
+        double t = (double)f * dt;
+        const act_t *a;
+        int gi;
+        const gait_t *gt;
+        double v_target = 0.0;
+        double neck_t = 0.0, head_t = 0.0;
+
+
+        sk_quat_t qh;
+        sk_quat_t qroot;
+        double bob, roll, pitch_osc, lat, look;
+        int active;
+        while (ai + 1 < n_acts && t >= act_t0 + acts[ai].dur_s) {
+            act_t0 += acts[ai].dur_s;
+            ai++;
+            if (acts[ai].type == ACT_TURN) {
+                turn_sign = -turn_sign;
+            }
+            if (acts[ai].type == ACT_SHAKE) {
+                shake_t = 0.0;
+            }
+        }
+        a = &acts[ai];
+        gi = a->type == ACT_TROT ? 1 : 0;
+        gt = &gaits[gi];
+        switch (a->type) {
+        case ACT_WALK: v_target = gt->speed; break;
+        case ACT_TURN: v_target = 0.8 * gt->speed; break;
+        case ACT_TROT: v_target = gt->speed; break;
+        case ACT_GRAZE: neck_t = graze_neck; head_t = graze_head; break;
+        case ACT_HEADUP: neck_t = -0.35; head_t = 0.25; break;
+        case ACT_SHAKE: neck_t = -0.15; head_t = 0.1; break;
+        default: break;
+        }
+        /* steering: waypoints inside the barn; turning = steady circling */
+        {
+            double want;
+            double dx = wx - x, dy = wy - y;
+            double max_rate = (a->type == ACT_TROT ? 20.0 : 16.0) * SYNTH_PI / 180.0;
+            if (dx * dx + dy * dy < 0.5 * 0.5 || fabs(x) > BARN_HX + 1.0 || fabs(y) > BARN_HY + 1.0) {
+                wx = synth_rng_range(&g, -BARN_HX + 0.8, BARN_HX - 0.8);
+                wy = synth_rng_range(&g, -BARN_HY + 0.7, BARN_HY - 0.7);
+                dx = wx - x;
+                dy = wy - y;
+            }
+            if (a->type == ACT_TURN) {
+                want = turn_sign * 14.0 * SYNTH_PI / 180.0;
+            } else {
+                double herr = wrap_pi(atan2(dy, dx) - heading);
+                want = clampd(1.5 * herr, -max_rate, max_rate);
+                v_target *= clampd(cos(herr) + 0.3, 0.35, 1.0);
+            }
+            if (v < 0.05 && v_target <= 0.0) {
+                want = 0.0; /* standing: no pivoting on planted feet */
+            }
+            yaw_rate = approach(yaw_rate, want, 2.0 * dt);
+        }
+        v = approach(v, v_target, 0.8 * sq * dt);
+        heading = wrap_pi(heading + yaw_rate * dt);
+        qh = qaxis(2, heading);
+        x += v * cos(heading) * dt;
+        y += v * sin(heading) * dt;
+        phase += gt->freq_hz * dt;
+        phase -= floor(phase);
+        active = v > 0.03 || v_target > 0.0;
+
+
+        /* trunk oscillations locked to the gait, scaled by speed */
+        {
+            double amp = clampd(v / gt->speed, 0.0, 1.0);
+            double w = 2.0 * SYNTH_PI * phase;
+            bob = gt->bob * amp * 0.5 * (1.0 - cos(2.0 * w));
+            roll = 0.03 * amp * sin(w);
+            pitch_osc = 0.012 * amp * sin(2.0 * w);
+            lat = 0.035 * amp * sin(w) + 0.25 * yaw_rate * 0.5;
+        }
+        look = 0.25 * lpn_step(&n_look, &g, dt, 1.5);
+        /* standing sway */
+        {
+            double sw = lpn_step(&n_sway, &g, dt, 1.0);
+            double sw2 = lpn_step(&n_sway2, &g, dt, 1.3);
+            double tl = lpn_step(&n_tilt, &g, dt, 2.0);
+            bob += 0.003 * s * sw;
+            roll += 0.01 * sw2;
+            pitch_osc += 0.01 * tl;
+        }
+        {
+            double tau = a->type == ACT_GRAZE ? 0.6 : 0.4;
+            double al = dt / (tau + dt);
+            neck_p += al * (neck_t - neck_p);
+            head_p += al * (head_t - head_p);
+        }
+        sk_pose_rest(m, &pose);
+        qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr), qaxis(0, roll)));
+        pose.root_m = sk_vec3((float)(x - cx_body * cos(heading)), (float)(y - cx_body * sin(heading)),
+                              (float)(rest_z - bob - drop));
+        pose.q[pelvis] = qroot;
+        pose.q[lumbar] = rv_q(m, lumbar, 0.0, -0.5 * pitch_osc, 0.5 * lat, &excess);
+        pose.q[thoracic] = rv_q(m, thoracic, -0.5 * roll, -0.5 * pitch_osc, 0.5 * lat, &excess);
+        {
+            double sx = 0.0, sz = 0.0;
+            if (a->type == ACT_SHAKE) {
+                double env = sin(SYNTH_PI * clampd(shake_t / 1.2, 0.0, 1.0));
+                sx = 0.45 * env * sin(2.0 * SYNTH_PI * 4.0 * shake_t);
+                sz = 0.25 * env * sin(2.0 * SYNTH_PI * 4.0 * shake_t + 0.7);
+                shake_t += dt;
+            }
+            pose.q[neck] = rv_q(m, neck, 0.0, neck_p, look + 0.3 * lat, &excess);
+            pose.q[head] = rv_q(m, head, sx, head_p, 0.3 * look + sz, &excess);
+        }
+        (void)sk_fk(m, &pose, &fr);
+
+        /* gait: lift-offs, swings, landings; hoof targets */
+        {
+            sk_vec3_t target[4];
+            double footp[4];
+            double need = 0.0;
+            int pass;
+            for (i = 0; i < 4; i++) {
+                leg_t *L = &leg[i];
+                const double *off = gi == 1 ? trot_off : walk_off;
+                double fp = phase - off[i];
+                int in_stance;
+                sk_vec3_t hip = fr.pos_m[L->upper];
+                double legang;
+                fp -= floor(fp);
+                in_stance = fp < gt->duty;
+                if (!L->swing && active && L->prev_in_stance && !in_stance) {
+                    L->swing = 1;
+                    L->p0 = L->planted;
+                    L->u = 0.0;
+                    L->dur = (1.0 - gt->duty) / gt->freq_hz;
+                }
+                L->prev_in_stance = in_stance;
+                if (L->swing) {
+                    /* land where the hip will be at mid-stance */
+                    double rem = (1.0 - L->u) * L->dur;
+                    double tau = rem + 0.5 * gt->duty / gt->freq_hz;
+                    double hp = heading + yaw_rate * tau;
+                    double hm = heading + 0.5 * yaw_rate * tau;
+                    sk_quat_t qhp = qaxis(2, hp);
+                    sk_vec3_t nb = quat_apply(qhp, L->neutral_body);
+                    double px = x + v * cos(hm) * tau + (double)nb.x;
+                    double py = y + v * sin(hm) * tau + (double)nb.y;
+                    double sm;
+                    L->u += dt / L->dur;
+                    if (L->u >= 1.0) {
+                        L->u = 1.0;
+                    }
+                    sm = L->u * L->u * (3.0 - 2.0 * L->u);
+                    target[i] = sk_vec3((float)((double)L->p0.x + ((px - (double)L->p0.x) * sm)),
+                                        (float)((double)L->p0.y + ((py - (double)L->p0.y) * sm)),
+                                        (float)(gt->swing_h * sin(SYNTH_PI * L->u)));
+                    if (L->u >= 1.0) {
+                        L->swing = 0;
+                        L->planted = target[i];
+                        L->planted.z = 0.0f;
+                    }
+                } else {
+                    target[i] = L->planted;
+                }
+                /* foot (cannon + pastern): along the leg line in stance,
+                 * flexed in swing */
+                {
+                    sk_vec3_t d = sk_vec3_sub(target[i], hip);
+                    double fwd = (double)d.x * cos(heading) + (double)d.y * sin(heading);
+                    double hgt = -(double)d.z;
+                    double flex = 0.0;
+                    legang = atan2(-fwd, hgt > 0.05 ? hgt : 0.05);
+                    if (L->swing) {
+                        flex = (L->fore ? 0.9 : -0.35) * sin(SYNTH_PI * L->u);
+                    }
+                    footp[i] = 0.6 * legang + flex;
+                }
+            }
+            /* root height: an integrating controller on the stance hoofs'
+             * height error keeps them on the floor (two IK passes a frame) */
+            for (pass = 0; pass < 2; pass++) {
+                double ez = 0.0;
+                int ns = 0;
+                pose.root_m.z = (float)(rest_z - bob - drop);
+                (void)sk_fk(m, &pose, &fr);
+                for (i = 0; i < 4; i++) {
+                    leg_ik(m, &leg[i], &fr, target[i], heading, footp[i], &pose, &excess);
+                    out->stance[f * 4 + i] = (unsigned char)(leg[i].swing ? 0 : 1);
+                }
+                if (pass == 1) {
+                    /* a stance hoof the leg cannot hold any more (turning on
+                     * the spot, a long stop) is lifted and re-placed: the
+                     * animal takes a step instead of sliding */
+                    int nsw = 0;
+                    (void)sk_fk(m, &pose, &fr);
+                    for (i = 0; i < 4; i++) {
+                        nsw += leg[i].swing;
+                    }
+                    for (i = 0; i < 4; i++) {
+                        leg_t *L = &leg[i];
+                        sk_vec3_t hp = sk_frames_point(&fr, (uint32_t)L->foot, L->hoof_local);
+                        L->stance_s = L->swing ? 0.0 : L->stance_s + dt;
+                        if (!L->swing && nsw < 2 && L->stance_s > 0.25 &&
+                            (double)sk_vec3_dist(hp, L->planted) > 0.012 * s) {
+                            L->swing = 1;
+                            L->p0 = L->planted;
+                            L->u = 0.0;
+                            L->dur = (1.0 - gaits[0].duty) / gaits[0].freq_hz * 0.8;
+                            nsw++;
+                        }
+                    }
+                    break;
+                }
+                (void)sk_fk(m, &pose, &fr);
+                {
+                    double efo = 0.0, ehi = 0.0;
+                    int nfo = 0, nhi = 0;
+                    for (i = 0; i < 4; i++) {
+                        if (!leg[i].swing) {
+                            sk_vec3_t hp = sk_frames_point(&fr, (uint32_t)leg[i].foot, leg[i].hoof_local);
+                            double e = clampd((double)hp.z, -0.01 * s, 0.01 * s);
+                            ez += e;
+                            ns++;
+                            if (leg[i].fore) {
+                                efo += e;
+                                nfo++;
+                            } else {
+                                ehi += e;
+                                nhi++;
+                            }
+                        }
+                    }
+                    if (ns > 0) {
+                        drop = clampd(drop * (1.0 - dt / 2.0) + clampd(ez / (double)ns, -0.003, 0.003), -0.03 * s, 0.10 * s);
+                    }
+                    if (nfo > 0 && nhi > 0) {
+                        double body_l = (double)(leg[0].neutral_body.x - leg[2].neutral_body.x);
+                        double dp = (efo / nfo - ehi / nhi) / (body_l > 0.1 ? body_l : 0.1);
+                        pitch_corr = clampd(pitch_corr * (1.0 - dt / 2.0) + clampd(dp, -0.003, 0.003), -0.12, 0.12);
+                        qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr), qaxis(0, roll)));
+                        pose.q[pelvis] = qroot;
+                    }
+                }
+                (void)need;
+            }
+        }
+        out->poses[f] = pose;
+    }
+    free(acts);
+    out->stats.joint_limit_excess_rad = excess;
+    return 0;
+}
+
+/* ---- biped -------------------------------------------------------------- */
+
+enum { HA_TPOSE = 0, HA_APOSE, HA_STAND, HA_WALK, HA_SIT, HA_JUMP, HA_ARMS, HA_COUNT };
+
+typedef struct {
+    int pelvis, abdomen, thorax, neck, head;
+    int uarm[2], farm[2], hand[2], thigh[2], shank[2], foot[2];
+} hseg_t;
+
+/* Local rotation vectors (x, y, z per segment) of one activity at time t
+ * into the activity; *flight_m is the ballistic lift of the root. */
+static void human_angles(int act, double t, const hseg_t *h, double rv[][3], double *flight_m,
+                         double *pelvis_pitch)
+{
+    int sd;
+    double d2r = SYNTH_PI / 180.0;
+    *flight_m = 0.0;
+    *pelvis_pitch = 0.0;
+    for (sd = 0; sd < 2; sd++) {
+        double sg = sd == 0 ? 1.0 : -1.0; /* left abducts with +x */
+        rv[h->uarm[sd]][0] = sg * 6.0 * d2r;
+    }
+    switch (act) {
+    case HA_TPOSE:
+    case HA_APOSE: {
+        double ab = (act == HA_TPOSE ? 88.0 : 45.0) * d2r;
+        rv[h->uarm[0]][0] = ab;
+        rv[h->uarm[1]][0] = -ab;
+        rv[h->thigh[0]][0] = 0.06;
+        rv[h->thigh[1]][0] = -0.06;
+        rv[h->abdomen][1] = 0.01 * sin(2.0 * SYNTH_PI * 0.25 * t);
+        break;
+    }
+    case HA_STAND:
+        rv[h->abdomen][1] = 0.02 * sin(2.0 * SYNTH_PI * 0.2 * t);
+        rv[h->neck][2] = 0.3 * sin(2.0 * SYNTH_PI * 0.1 * t);
+        rv[h->farm[0]][1] = -0.2;
+        rv[h->farm[1]][1] = -0.2;
+        break;
+    case HA_WALK: {
+        /* sagittal joint angles after Winter (2009) normative gait curves;
+         * stride 1.1 s (cadence ~110 steps/min) */
+        const double fr = 0.9;
+        for (sd = 0; sd < 2; sd++) {
+            double ph = fr * t + (sd == 0 ? 0.0 : 0.5);
+            double hip, knee, ank, sh;
+            double e1, e2, e3, e4;
+            ph -= floor(ph);
+            e1 = (ph - 0.15) / 0.07;
+            e2 = (ph - 0.72) / 0.11;
+            e3 = (ph - 0.62) / 0.06;
+            e4 = (ph - 0.40) / 0.12;
+            hip = 10.0 + 20.0 * cos(2.0 * SYNTH_PI * (ph - 0.02));
+            knee = 4.0 + 15.0 * exp(-e1 * e1) + 55.0 * exp(-e2 * e2);
+            ank = -15.0 * exp(-e3 * e3) + 8.0 * exp(-e4 * e4);
+            sh = -12.0 * cos(2.0 * SYNTH_PI * ph); /* arm opposite to the leg */
+            rv[h->thigh[sd]][1] = -hip * d2r;
+            rv[h->shank[sd]][1] = knee * d2r;
+            rv[h->foot[sd]][1] = -ank * d2r;
+            rv[h->uarm[sd]][1] = -sh * d2r;
+            rv[h->farm[sd]][1] = -(18.0 + 8.0 * cos(2.0 * SYNTH_PI * ph)) * d2r;
+        }
+        rv[h->pelvis][2] = 4.0 * d2r * sin(2.0 * SYNTH_PI * fr * t);
+        rv[h->pelvis][0] = 3.0 * d2r * sin(2.0 * SYNTH_PI * fr * t + 1.2);
+        rv[h->thorax][2] = -6.0 * d2r * sin(2.0 * SYNTH_PI * fr * t);
+        *pelvis_pitch = 4.0 * d2r;
+        break;
+    }
+    case HA_SIT: {
+        /* stand 1 s, down 1.6 s, sit 2 s, up 1.6 s, stand 0.8 s (7 s) */
+        double c = fmod(t, 7.0);
+        double u;
+        double lean;
+        if (c < 1.0) {
+            u = 0.0;
+        } else if (c < 2.6) {
+            u = (c - 1.0) / 1.6;
+        } else if (c < 4.6) {
+            u = 1.0;
+        } else if (c < 6.2) {
+            u = 1.0 - (c - 4.6) / 1.6;
+        } else {
+            u = 0.0;
+        }
+        u = u * u * (3.0 - 2.0 * u);
+        lean = 35.0 * sin(SYNTH_PI * u) + 5.0 * u;
+        for (sd = 0; sd < 2; sd++) {
+            rv[h->thigh[sd]][1] = -88.0 * d2r * u;
+            rv[h->shank[sd]][1] = 88.0 * d2r * u;
+            rv[h->farm[sd]][1] = -25.0 * d2r * u;
+            rv[h->uarm[sd]][1] = -20.0 * d2r * u;
+        }
+        *pelvis_pitch = lean * d2r;
+        rv[h->abdomen][1] = 0.2 * lean * d2r;
+        break;
+    }
+    case HA_JUMP: {
+        /* countermovement jump every 2.5 s: crouch, push, 0.4 s flight, land */
+        double c = fmod(t, 2.5);
+        double cr = 0.0;  /* crouch 0..1 */
+        double pf = 0.0;  /* plantar flexion 0..1 */
+        double arm = 0.0;
+        if (c < 0.5) {
+            cr = sin(0.5 * SYNTH_PI * c / 0.5);
+            arm = -cr;
+        } else if (c < 0.7) {
+            double u = (c - 0.5) / 0.2;
+            cr = 1.0 - u;
+            pf = u;
+            arm = -1.0 + 2.5 * u;
+        } else if (c < 1.1) {
+            double tf = c - 0.7;
+            *flight_m = 1.962 * tf - 0.5 * GRAV * tf * tf;
+            pf = 1.0 - 0.6 * tf / 0.4;
+            arm = 1.5 - 2.0 * tf / 0.4;
+        } else if (c < 1.4) {
+            double u = (c - 1.1) / 0.3;
+            cr = 0.7 * sin(SYNTH_PI * u);
+            pf = 0.4 * (1.0 - u);
+            arm = -0.5 * sin(SYNTH_PI * u);
+        }
+        for (sd = 0; sd < 2; sd++) {
+            rv[h->thigh[sd]][1] = -50.0 * d2r * cr;
+            rv[h->shank[sd]][1] = 95.0 * d2r * cr;
+            rv[h->foot[sd]][1] = (-28.0 * cr + 30.0 * pf) * d2r;
+            rv[h->uarm[sd]][1] = -40.0 * d2r * arm;
+            rv[h->farm[sd]][1] = -20.0 * d2r;
+        }
+        *pelvis_pitch = 40.0 * d2r * cr;
+        break;
+    }
+    case HA_ARMS: {
+        /* arm swings: alternating flexion and abduction circles */
+        double w = 2.0 * SYNTH_PI * 0.5 * t;
+        rv[h->uarm[0]][1] = -70.0 * d2r * (0.5 - 0.5 * cos(w));
+        rv[h->uarm[1]][1] = -70.0 * d2r * (0.5 - 0.5 * cos(w + SYNTH_PI));
+        rv[h->uarm[0]][0] = (10.0 + 60.0 * (0.5 - 0.5 * cos(w * 0.5))) * d2r;
+        rv[h->uarm[1]][0] = -(10.0 + 60.0 * (0.5 - 0.5 * cos(w * 0.5 + 1.0))) * d2r;
+        rv[h->farm[0]][1] = -(30.0 + 40.0 * (0.5 + 0.5 * sin(w))) * d2r;
+        rv[h->farm[1]][1] = -(30.0 + 40.0 * (0.5 + 0.5 * sin(w + 1.0))) * d2r;
+        rv[h->thorax][2] = 10.0 * d2r * sin(w * 0.5);
+        break;
+    }
+    default:
+        break;
+    }
+}
+
+static int hfind(const sk_model_t *m, const char *n, int *dst, char *err, size_t errlen)
+{
+    *dst = (int)sk_model_find_segment(m, n);
+    if (*dst < 0) {
+        snprintf(err, errlen, "model %s has no segment '%s' (needed by the biped motion)", m->name, n);
+        return -1;
+    }
+    return 0;
+}
+
+static int human_segments(const sk_model_t *m, hseg_t *h, char *err, size_t errlen)
+{
+    static const char *const sn[2] = {"l", "r"};
+    int sd;
+    if (hfind(m, "pelvis", &h->pelvis, err, errlen) || hfind(m, "abdomen", &h->abdomen, err, errlen) ||
+        hfind(m, "thorax", &h->thorax, err, errlen) || hfind(m, "neck", &h->neck, err, errlen) ||
+        hfind(m, "head", &h->head, err, errlen)) {
+        return -1;
+    }
+    for (sd = 0; sd < 2; sd++) {
+        char nm[40];
+        snprintf(nm, sizeof nm, "%s_upperarm", sn[sd]);
+        if (hfind(m, nm, &h->uarm[sd], err, errlen)) return -1;
+        snprintf(nm, sizeof nm, "%s_forearm", sn[sd]);
+        if (hfind(m, nm, &h->farm[sd], err, errlen)) return -1;
+        snprintf(nm, sizeof nm, "%s_hand", sn[sd]);
+        if (hfind(m, nm, &h->hand[sd], err, errlen)) return -1;
+        snprintf(nm, sizeof nm, "%s_thigh", sn[sd]);
+        if (hfind(m, nm, &h->thigh[sd], err, errlen)) return -1;
+        snprintf(nm, sizeof nm, "%s_shank", sn[sd]);
+        if (hfind(m, nm, &h->shank[sd], err, errlen)) return -1;
+        snprintf(nm, sizeof nm, "%s_foot", sn[sd]);
+        if (hfind(m, nm, &h->foot[sd], err, errlen)) return -1;
+    }
+    return 0;
+}
+
+/* Contact points of a foot in its frame: toe (bone end) and heel. */
+static void foot_contacts(const sk_model_t *m, int foot, sk_vec3_t c[2])
+{
+    sk_vec3_t e = m->seg[foot].end_m;
+    c[0] = e;
+    c[1] = sk_vec3(-0.25f * fabsf(e.x), 0.0f, e.z);
+}
+
+/* Root placement shared by the biped motions: height from floor contact and
+ * the horizontal position from anchoring the lowest (stance) foot point. */
+typedef struct {
+    int have_prev;
+    int anchor_foot;
+    int anchor_pt;
+    sk_vec3_t anchor_w;
+} anchor_t;
+
+static void place_root(const sk_model_t *m, const hseg_t *h, sk_pose_t *pose, double flight,
+                       anchor_t *an, int use_anchor, unsigned char *stance)
+{
+    sk_frames_t fr;
+    sk_vec3_t c[2][2];
+    double zmin = 1e9;
+    int best_f = 0, best_p = 0;
+    int sd, k;
+    (void)sk_fk(m, pose, &fr);
+    for (sd = 0; sd < 2; sd++) {
+        sk_vec3_t lc[2];
+        foot_contacts(m, h->foot[sd], lc);
+        for (k = 0; k < 2; k++) {
+            c[sd][k] = sk_frames_point(&fr, (uint32_t)h->foot[sd], lc[k]);
+            if ((double)c[sd][k].z < zmin - 1e-6 ||
+                ((double)c[sd][k].z < zmin + 0.004 && an->have_prev && sd == an->anchor_foot && k == an->anchor_pt)) {
+                if ((double)c[sd][k].z < zmin) {
+                    zmin = (double)c[sd][k].z;
+                }
+                best_f = sd;
+                best_p = k;
+            }
+        }
+    }
+    pose->root_m.z = (float)((double)pose->root_m.z - zmin + flight);
+    for (sd = 0; sd < 2; sd++) {
+        double lo = (double)(c[sd][0].z < c[sd][1].z ? c[sd][0].z : c[sd][1].z) - zmin;
+        stance[sd] = (unsigned char)(flight <= 0.0 && lo < 0.01);
+    }
+    if (use_anchor && an->have_prev && best_f == an->anchor_foot && best_p == an->anchor_pt) {
+        pose->root_m.x += an->anchor_w.x - c[best_f][best_p].x;
+        pose->root_m.y += an->anchor_w.y - c[best_f][best_p].y;
+        an->anchor_w = an->anchor_w; /* unchanged: it is planted */
+    } else {
+        an->anchor_w = c[best_f][best_p];
+        an->anchor_foot = best_f;
+        an->anchor_pt = best_p;
+    }
+    an->have_prev = 1;
+}
+
+static int biped(synth_result_t *out, char *err, size_t errlen)
+{
+    const sk_model_t *m = &out->model;
+    const double dt = 1.0 / out->rate_hz;
+    hseg_t h;
+    synth_rng_t g;
+    int seq[512];
+    double dur[512];
+    int n_seq = 0;
+    double tt = 0.0;
+    int si = 0;
+    double t0 = 0.0;
+    double heading;
+    double yaw_rate = 0.0;
+    double wx, wy;
+    anchor_t an;
+    double excess = 0.0;
+    long f;
+    const char *mo = out->params.motion;
+    int single;
+
+    if (human_segments(m, &h, err, errlen) != 0) {
+        return -1;
+    }
+    memset(&an, 0, sizeof an);
+    synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MOTION);
+    single = strcmp(mo, "tpose") == 0   ? HA_TPOSE
+             : strcmp(mo, "apose") == 0 ? HA_APOSE
+             : strcmp(mo, "stand") == 0 ? HA_STAND
+             : strcmp(mo, "walk") == 0  ? HA_WALK
+             : strcmp(mo, "sit") == 0   ? HA_SIT
+             : strcmp(mo, "jump") == 0  ? HA_JUMP
+             : strcmp(mo, "arms") == 0  ? HA_ARMS
+                                        : -1;
+    if (single >= 0) {
+        seq[0] = single;
+        dur[0] = out->params.seconds + 1.0;
+        n_seq = 1;
+    } else {
+        static const int order[] = {HA_TPOSE, HA_STAND, HA_WALK, HA_STAND, HA_SIT, HA_ARMS,
+                                    HA_WALK,  HA_JUMP,  HA_APOSE, HA_WALK, HA_STAND};
+        while (tt < out->params.seconds + 1.0 && n_seq < 512) {
+            int a = n_seq < (int)(sizeof order / sizeof order[0]) ? order[n_seq] : 1 + synth_rng_int(&g, HA_COUNT - 1);
+            double d;
+            switch (a) {
+            case HA_WALK: d = synth_rng_range(&g, 5.0, 9.0); break;
+            case HA_SIT: d = 7.0; break;
+            case HA_JUMP: d = 5.0; break;
+            case HA_ARMS: d = synth_rng_range(&g, 3.0, 6.0); break;
+            default: d = synth_rng_range(&g, 1.5, 3.0); break;
+            }
+            seq[n_seq] = a;
+            dur[n_seq] = d;
+            n_seq++;
+            tt += d;
+        }
+    }
+    heading = synth_rng_range(&g, -SYNTH_PI, SYNTH_PI);
+    wx = synth_rng_range(&g, -BARN_HX + 1.0, BARN_HX - 1.0);
+    wy = synth_rng_range(&g, -BARN_HY + 0.7, BARN_HY - 0.7);
+    {
+        sk_pose_t rest;
+        sk_pose_rest(m, &rest);
+        out->poses[0].root_m = sk_vec3(synth_rng_range(&g, -1.0, 1.0) > 0 ? 0.5f : -0.5f, 0.0f, rest.root_m.z);
+    }
+    for (f = 0; f < out->n_frames; f++) {
+        double t = (double)f * dt;
+        double rv[SK_MAX_SEGMENTS][3];
+        double rv2[SK_MAX_SEGMENTS][3];
+        double fl = 0.0, fl2 = 0.0, pp = 0.0, pp2 = 0.0;
+        double blend = 1.0;
+        sk_pose_t pose;
+        sk_vec3_t prev_root;
+        uint32_t sgi;
+        int act;
+        while (si + 1 < n_seq && t >= t0 + dur[si]) {
+            t0 += dur[si];
+            si++;
+        }
+        act = seq[si];
+        memset(rv, 0, sizeof rv);
+        human_angles(act, t - t0, &h, rv, &fl, &pp);
+        if (si > 0 && t - t0 < 0.6) { /* crossfade from the previous activity */
+            memset(rv2, 0, sizeof rv2);
+            human_angles(seq[si - 1], t - (t0 - dur[si - 1]), &h, rv2, &fl2, &pp2);
+            blend = (t - t0) / 0.6;
+            blend = blend * blend * (3.0 - 2.0 * blend);
+            for (sgi = 0; sgi < m->n_segments; sgi++) {
+                int c;
+                for (c = 0; c < 3; c++) {
+                    rv[sgi][c] = blend * rv[sgi][c] + (1.0 - blend) * rv2[sgi][c];
+                }
+            }
+            fl = blend * fl + (1.0 - blend) * fl2;
+            pp = blend * pp + (1.0 - blend) * pp2;
+        }
+        if (act == HA_WALK) {
+            double dx = wx - out->poses[f > 0 ? f - 1 : 0].root_m.x;
+            double dy = wy - out->poses[f > 0 ? f - 1 : 0].root_m.y;
+            double herr;
+            if (dx * dx + dy * dy < 0.6 * 0.6) {
+                wx = synth_rng_range(&g, -BARN_HX + 1.0, BARN_HX - 1.0);
+                wy = synth_rng_range(&g, -BARN_HY + 0.7, BARN_HY - 0.7);
+            }
+            herr = wrap_pi(atan2(dy, dx) - heading);
+            yaw_rate = approach(yaw_rate, clampd(1.2 * herr, -0.7, 0.7), 2.0 * dt);
+        } else {
+            yaw_rate = approach(yaw_rate, 0.0, 2.0 * dt);
+        }
+        heading = wrap_pi(heading + yaw_rate * dt);
+        sk_pose_rest(m, &pose);
+        prev_root = f > 0 ? out->poses[f - 1].root_m : out->poses[0].root_m;
+        pose.root_m.x = prev_root.x;
+        pose.root_m.y = prev_root.y;
+        for (sgi = 1; sgi < m->n_segments; sgi++) {
+            pose.q[sgi] = rv_q(m, (int)sgi, rv[sgi][0], rv[sgi][1], rv[sgi][2], &excess);
+        }
+        pose.q[0] = sk_quat_mul(qaxis(2, heading + rv[0][2]),
+                                sk_quat_mul(qaxis(1, pp + rv[0][1]), qaxis(0, rv[0][0])));
+        /* the trunk counter-rotates so that the thorax stays near upright */
+        pose.q[h.abdomen] = sk_quat_mul(rv_q(m, h.abdomen, 0.0, -0.6 * pp, 0.0, &excess), pose.q[h.abdomen]);
+        pose.q[h.abdomen] = clamp_q(m, h.abdomen, pose.q[h.abdomen], &excess);
+        {
+            unsigned char st[2];
+            place_root(m, &h, &pose, fl, &an, 1, st);
+            out->stance[f * 4] = st[0];
+            out->stance[f * 4 + 1] = st[1];
+        }
+        out->poses[f] = pose;
+    }
+    out->stats.joint_limit_excess_rad = excess;
+    return 0;
+}
+
+/* ---- BVH-driven biped ----------------------------------------------------- */
+
+static int bvh_pick(const bvhr_t *b, const char *const *names)
+{
+    for (; *names != NULL; names++) {
+        int j = bvhr_find(b, *names);
+        if (j >= 0) {
+            return j;
+        }
+    }
+    return -1;
+}
+
+static sk_vec3_t bvh_pos(const double *p, int j, double sc)
+{
+    /* file Y-up (x right/left, y up, z forward) -> world Z-up: a cyclic
+     * permutation, i.e. a proper rotation (no mirroring) */
+    return sk_vec3((float)(p[j * 3 + 2] * sc), (float)(p[j * 3] * sc), (float)(p[j * 3 + 1] * sc));
+}
+
+static sk_quat_t frame_quat(sk_vec3_t lat, sk_vec3_t up)
+{
+    sk_vec3_t yv, zv, xv;
+    sk_mat3_t r;
+    (void)sk_vec3_normalize(lat, &yv);
+    zv = sk_vec3_sub(up, sk_vec3_scale(yv, sk_vec3_dot(up, yv)));
+    (void)sk_vec3_normalize(zv, &zv);
+    xv = sk_vec3_cross(yv, zv);
+    r.m[0][0] = xv.x; r.m[0][1] = yv.x; r.m[0][2] = zv.x;
+    r.m[1][0] = xv.y; r.m[1][1] = yv.y; r.m[1][2] = zv.y;
+    r.m[2][0] = xv.z; r.m[2][1] = yv.z; r.m[2][2] = zv.z;
+    return sk_quat_from_mat3(r);
+}
+
+static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
+{
+    /* candidate names: CMU (Vicon BVH export) and CMU-as-in-131_01 */
+    static const char *const n_lhip[] = {"LeftUpLeg", "LeftHip", NULL};
+    static const char *const n_rhip[] = {"RightUpLeg", "RightHip", NULL};
+    static const char *const n_lknee[] = {"LeftLeg", "LeftKnee", NULL};
+    static const char *const n_rknee[] = {"RightLeg", "RightKnee", NULL};
+    static const char *const n_lank[] = {"LeftFoot", "LeftAnkle", NULL};
+    static const char *const n_rank[] = {"RightFoot", "RightAnkle", NULL};
+    static const char *const n_ltoe[] = {"LeftToeBase", "LeftToe", NULL};
+    static const char *const n_rtoe[] = {"RightToeBase", "RightToe", NULL};
+    static const char *const n_back[] = {"LowerBack", "lowerback", "Spine", NULL};
+    static const char *const n_chest[] = {"Spine1", "Chest2", "Chest", NULL};
+    static const char *const n_neck[] = {"lowerneck", "Neck", NULL};
+    static const char *const n_head[] = {"Head", NULL};
+    static const char *const n_headend[] = {"Head_End", NULL};
+    static const char *const n_lsh[] = {"LeftArm", "LeftShoulder", NULL};
+    static const char *const n_rsh[] = {"RightArm", "RightShoulder", NULL};
+    static const char *const n_lel[] = {"LeftForeArm", "LeftElbow", NULL};
+    static const char *const n_rel[] = {"RightForeArm", "RightElbow", NULL};
+    static const char *const n_lwr[] = {"LeftHand", "LeftWrist", NULL};
+    static const char *const n_rwr[] = {"RightHand", "RightWrist", NULL};
+    static const char *const n_lfi[] = {"LeftFingerBase", "LFingers", "lhand", NULL};
+    static const char *const n_rfi[] = {"RightFingerBase", "RFingers", "rhand", NULL};
+    const sk_model_t *m = &out->model;
+    hseg_t h;
+    bvhr_t b;
+    int J[21];
+    double *pa = NULL, *pb = NULL;
+    double sc, legm, legb;
+    double excess = 0.0;
+    long f;
+    int i;
+    double zmin = 1e9;
+    double cx = 0.0, cy = 0.0;
+    /* bone (start, end joint index into J) per mapped segment */
+    int bone_seg[16];
+    int bone_a[16], bone_b[16];
+    int nb = 0;
+
+    if (human_segments(m, &h, err, errlen) != 0) {
+        return -1;
+    }
+    if (bvhr_read(out->params.motion_bvh, &b, err, errlen) != 0) {
+        return -1;
+    }
+    J[0] = bvh_pick(&b, n_lhip); J[1] = bvh_pick(&b, n_rhip);
+    J[2] = bvh_pick(&b, n_lknee); J[3] = bvh_pick(&b, n_rknee);
+    J[4] = bvh_pick(&b, n_lank); J[5] = bvh_pick(&b, n_rank);
+    J[6] = bvh_pick(&b, n_ltoe); J[7] = bvh_pick(&b, n_rtoe);
+    J[8] = bvh_pick(&b, n_back); J[9] = bvh_pick(&b, n_chest);
+    J[10] = bvh_pick(&b, n_neck); J[11] = bvh_pick(&b, n_head);
+    J[12] = bvh_pick(&b, n_headend);
+    J[13] = bvh_pick(&b, n_lsh); J[14] = bvh_pick(&b, n_rsh);
+    J[15] = bvh_pick(&b, n_lel); J[16] = bvh_pick(&b, n_rel);
+    J[17] = bvh_pick(&b, n_lwr); J[18] = bvh_pick(&b, n_rwr);
+    J[19] = bvh_pick(&b, n_lfi); J[20] = bvh_pick(&b, n_rfi);
+    for (i = 0; i < 21; i++) {
+        if (J[i] < 0) {
+            snprintf(err, errlen, "%s: BVH lacks a joint the human mapping needs (#%d; CMU naming expected)",
+                     out->params.motion_bvh, i);
+            bvhr_free(&b);
+            return -1;
+        }
+    }
+    bone_seg[nb] = h.abdomen; bone_a[nb] = 8; bone_b[nb++] = 9;
+    bone_seg[nb] = h.neck; bone_a[nb] = 10; bone_b[nb++] = 11;
+    bone_seg[nb] = h.head; bone_a[nb] = 11; bone_b[nb++] = 12;
+    for (i = 0; i < 2; i++) {
+        bone_seg[nb] = h.uarm[i]; bone_a[nb] = 13 + i; bone_b[nb++] = 15 + i;
+        bone_seg[nb] = h.farm[i]; bone_a[nb] = 15 + i; bone_b[nb++] = 17 + i;
+        bone_seg[nb] = h.hand[i]; bone_a[nb] = 17 + i; bone_b[nb++] = 19 + i;
+        bone_seg[nb] = h.thigh[i]; bone_a[nb] = i; bone_b[nb++] = 2 + i;
+        bone_seg[nb] = h.shank[i]; bone_a[nb] = 2 + i; bone_b[nb++] = 4 + i;
+        bone_seg[nb] = h.foot[i]; bone_a[nb] = 4 + i; bone_b[nb++] = 6 + i;
+    }
+    pa = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
+    pb = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
+    if (pa == NULL || pb == NULL) {
+        free(pa);
+        free(pb);
+        bvhr_free(&b);
+        snprintf(err, errlen, "out of memory");
+        return -1;
+    }
+    /* scale: model leg length over the capture's (first frame) */
+    bvhr_positions(&b, 0, pa);
+    legb = (double)(sk_vec3_dist(bvh_pos(pa, J[0], 1.0), bvh_pos(pa, J[2], 1.0)) +
+                    sk_vec3_dist(bvh_pos(pa, J[2], 1.0), bvh_pos(pa, J[4], 1.0)));
+    legm = (double)(sk_vec3_norm(m->seg[h.thigh[0]].end_m) + sk_vec3_norm(m->seg[h.shank[0]].end_m));
+    sc = legb > 1e-9 ? legm / legb : 1.0;
+    for (f = 0; f < out->n_frames; f++) {
+        double tb = (double)f / out->rate_hz / b.frame_time_s;
+        long f0 = (long)floor(tb);
+        double w = tb - (double)f0;
+        sk_vec3_t P[21];
+        sk_quat_t W[SK_MAX_SEGMENTS];
+        sk_pose_t pose;
+        if (f0 >= b.n_frames - 1) { /* hold the last frame past the capture */
+            f0 = b.n_frames - 1;
+            w = 0.0;
+        }
+        bvhr_positions(&b, f0, pa);
+        bvhr_positions(&b, f0 + 1, pb);
+        for (i = 0; i < 21; i++) {
+            sk_vec3_t A = bvh_pos(pa, J[i], sc);
+            sk_vec3_t B = bvh_pos(pb, J[i], sc);
+            P[i] = sk_vec3_add(A, sk_vec3_scale(sk_vec3_sub(B, A), (float)w));
+        }
+        sk_pose_rest(m, &pose);
+        pose.root_m = sk_vec3_scale(sk_vec3_add(P[0], P[1]), 0.5f);
+        W[h.pelvis] = frame_quat(sk_vec3_sub(P[0], P[1]), sk_vec3_sub(P[9], pose.root_m));
+        pose.q[h.pelvis] = W[h.pelvis];
+        /* parents come first in the model, so one pass in segment order */
+        {
+            uint32_t s;
+            for (s = 1; s < m->n_segments; s++) {
+                int par = (int)m->seg[s].parent;
+                sk_quat_t Wt;
+                int k;
+                int found = -1;
+                for (k = 0; k < nb; k++) {
+                    if (bone_seg[k] == (int)s) {
+                        found = k;
+                    }
+                }
+                if ((int)s == h.thorax) {
+                    Wt = frame_quat(sk_vec3_sub(P[13], P[14]), sk_vec3_sub(P[10], P[9]));
+                } else if (found >= 0) {
+                    sk_vec3_t d0 = sk_quat_rotate(W[par], m->seg[s].end_m);
+                    sk_vec3_t d1 = sk_vec3_sub(P[bone_b[found]], P[bone_a[found]]);
+                    Wt = sk_quat_mul(sk_quat_from_to(d0, d1), W[par]);
+                } else {
+                    Wt = W[par];
+                }
+                pose.q[s] = clamp_q(m, (int)s, sk_quat_mul(sk_quat_conj(W[par]), Wt), &excess);
+                W[s] = sk_quat_mul(W[par], pose.q[s]);
+            }
+        }
+        out->poses[f] = pose;
+    }
+    /* floor: the lowest foot contact over the capture goes to z = 0; centre
+     * the walk in the capture volume */
+    for (f = 0; f < out->n_frames; f++) {
+        sk_frames_t fr;
+        int sd, k;
+        (void)sk_fk(m, &out->poses[f], &fr);
+        for (sd = 0; sd < 2; sd++) {
+            sk_vec3_t lc[2];
+            foot_contacts(m, h.foot[sd], lc);
+            for (k = 0; k < 2; k++) {
+                sk_vec3_t c = sk_frames_point(&fr, (uint32_t)h.foot[sd], lc[k]);
+                if ((double)c.z < zmin) {
+                    zmin = (double)c.z;
+                }
+            }
+        }
+        cx += (double)out->poses[f].root_m.x;
+        cy += (double)out->poses[f].root_m.y;
+    }
+    cx /= (double)out->n_frames;
+    cy /= (double)out->n_frames;
+    for (f = 0; f < out->n_frames; f++) {
+        sk_frames_t fr;
+        int sd;
+        out->poses[f].root_m.x -= (float)cx;
+        out->poses[f].root_m.y -= (float)cy;
+        out->poses[f].root_m.z -= (float)zmin;
+        (void)sk_fk(m, &out->poses[f], &fr);
+        for (sd = 0; sd < 2; sd++) {
+            sk_vec3_t lc[2];
+            sk_vec3_t c0, c1;
+            foot_contacts(m, h.foot[sd], lc);
+            c0 = sk_frames_point(&fr, (uint32_t)h.foot[sd], lc[0]);
+            c1 = sk_frames_point(&fr, (uint32_t)h.foot[sd], lc[1]);
+            out->stance[f * 4 + sd] = (unsigned char)((c0.z < c1.z ? c0.z : c1.z) < 0.02f);
+        }
+    }
+    free(pa);
+    free(pb);
+    bvhr_free(&b);
+    out->stats.joint_limit_excess_rad = excess;
+    return 0;
+}
+
+/* ---- foot sliding measurement ---------------------------------------- */
+
+static void measure_feet(synth_result_t *out)
+{
+    const sk_model_t *m = &out->model;
+    int foot_seg[4];
+    sk_vec3_t foot_pt[4];
+    int n_feet = 0;
+    sk_vec3_t prev[4];
+    sk_vec3_t start[4];
+    double slide = 0.0, zsum = 0.0, maxd = 0.0;
+    long n = 0;
+    long f;
+    int i;
+    if (m->body == (uint32_t)SK_BODY_QUADRUPED) {
+        static const char *const pre[4] = {"lf", "rf", "lh", "rh"};
+        for (i = 0; i < 4; i++) {
+            char nm[SK_NAME_LEN + 8];
+            int32_t j;
+            snprintf(nm, sizeof nm, "%s_hoof", pre[i]);
+            j = sk_model_find_joint(m, nm);
+            if (j < 0) {
+                return;
+            }
+            foot_seg[i] = (int)m->joint[j].segment;
+            foot_pt[i] = m->joint[j].local_m;
+        }
+        n_feet = 4;
+    } else {
+        static const char *const fn[2] = {"l_foot", "r_foot"};
+        for (i = 0; i < 2; i++) {
+            int32_t s = sk_model_find_segment(m, fn[i]);
+            if (s < 0) {
+                return;
+            }
+            foot_seg[i] = (int)s;
+            foot_pt[i] = m->seg[s].end_m; /* toe */
+        }
+        n_feet = 2;
+    }
+    for (f = 0; f < out->n_frames; f++) {
+        sk_frames_t fr;
+        (void)sk_fk(m, &out->poses[f], &fr);
+        for (i = 0; i < n_feet; i++) {
+            sk_vec3_t p = sk_frames_point(&fr, (uint32_t)foot_seg[i], foot_pt[i]);
+            int st = out->stance[f * 4 + i];
+            int pst = f > 0 ? out->stance[(f - 1) * 4 + i] : 0;
+            if (st && pst) {
+                double dx = (double)(p.x - prev[i].x), dy = (double)(p.y - prev[i].y);
+                double ddx = (double)(p.x - start[i].x), ddy = (double)(p.y - start[i].y);
+                double dd = sqrt(ddx * ddx + ddy * ddy);
+                slide += sqrt(dx * dx + dy * dy);
+                zsum += fabs((double)p.z);
+                n++;
+                if (dd > maxd) {
+                    maxd = dd;
+                }
+            } else if (st) {
+                start[i] = p;
+            }
+            prev[i] = p;
+        }
+    }
+    if (n > 0) {
+        out->stats.foot_slide_mm_s = 1000.0 * slide / ((double)n / out->rate_hz);
+        out->stats.foot_stance_z_mm = 1000.0 * zsum / (double)n;
+    }
+    out->stats.foot_slide_max_mm = 1000.0 * maxd;
+}
+
+int synth_motion(synth_result_t *out, char *err, size_t errlen)
+{
+    int rc;
+    if (strcmp(out->params.motion, "bvh") == 0) {
+        rc = bvh_driven(out, err, errlen);
+    } else if (out->model.body == (uint32_t)SK_BODY_QUADRUPED) {
+        rc = quadruped(out, err, errlen);
+    } else {
+        rc = biped(out, err, errlen);
+    }
+    if (rc == 0) {
+        measure_feet(out);
+    }
+    return rc;
+}

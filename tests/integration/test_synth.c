@@ -1,0 +1,279 @@
+/*
+ * test_synth.c - the synthetic recording generator: determinism, truth
+ * consistency, produced artifact rates, joint limits, bad options.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rec.h"
+#include "synth.h"
+#include "test_data.h"
+
+static int files_equal(const char *a, const char *b)
+{
+    FILE *fa = fopen(a, "rb");
+    FILE *fb = fopen(b, "rb");
+    int eq = fa != NULL && fb != NULL;
+    while (eq) {
+        int ca = fgetc(fa);
+        int cb = fgetc(fb);
+        if (ca != cb) {
+            eq = 0;
+        }
+        if (ca == EOF || cb == EOF) {
+            break;
+        }
+    }
+    if (fa != NULL) {
+        fclose(fa);
+    }
+    if (fb != NULL) {
+        fclose(fb);
+    }
+    return eq;
+}
+
+static void gen_files(const char *tag, uint64_t seed)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256], rec[600], tru[600], side[600];
+    synth_params_default(&p, "sheep");
+    p.seconds = 3.0;
+    p.seed = seed;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    snprintf(rec, sizeof rec, "%s/%s.c3d", td_tmpdir(), tag);
+    snprintf(tru, sizeof tru, "%s/%s.csv", td_tmpdir(), tag);
+    snprintf(side, sizeof side, "%s/%s.json", td_tmpdir(), tag);
+    assert_int_equal(rec_write_any(rec, &r.rec, err, sizeof err), 0);
+    assert_int_equal(synth_write_truth(&r, tru, err, sizeof err), 0);
+    assert_int_equal(synth_write_sidecar(&r, side, "rec.c3d", err, sizeof err), 0);
+    synth_result_free(&r);
+}
+
+static void test_same_seed_identical(void **state)
+{
+    char a[600], b[600];
+    const char *ext[3] = {"c3d", "csv", "json"};
+    int i;
+    (void)state;
+    gen_files("det_a", 7U);
+    gen_files("det_b", 7U);
+    gen_files("det_c", 8U);
+    for (i = 0; i < 3; i++) {
+        snprintf(a, sizeof a, "%s/det_a.%s", td_tmpdir(), ext[i]);
+        snprintf(b, sizeof b, "%s/det_b.%s", td_tmpdir(), ext[i]);
+        assert_true(files_equal(a, b));
+    }
+    snprintf(a, sizeof a, "%s/det_a.c3d", td_tmpdir());
+    snprintf(b, sizeof b, "%s/det_c.c3d", td_tmpdir());
+    assert_false(files_equal(a, b));
+}
+
+/* Each recorded marker lies within wobble + shift + 5 sigma noise (+ half
+ * the merge distance when merged) of its attachment point at t = 0 offsets,
+ * and within wobble + noise of the shifted attachment point. */
+static void check_truth(const char *model, const char *motion)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    long f;
+    int k;
+    long checked = 0;
+    synth_params_default(&p, model);
+    snprintf(p.motion, sizeof p.motion, "%s", motion);
+    p.seconds = 4.0;
+    p.seed = 11U;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    for (f = 0; f < r.n_frames; f += 7) {
+        for (k = 0; k < r.n_markers; k++) {
+            const float *o = rec_at_c(&r.rec, f, k);
+            sk_vec3_t a0, a1, z;
+            double noise = 5.0 * sqrt(3.0) * p.noise_mm * 1e-3;
+            double merge = 0.5 * p.merge_mm * 1e-3;
+            double wb = r.markers[k].wobble_max_m;
+            if (!isfinite(o[0])) {
+                continue;
+            }
+            z = sk_vec3(o[0], o[1], o[2]);
+            a0 = synth_attachment(&r, k, f, 0);
+            a1 = synth_attachment(&r, k, f, 1);
+            assert_true((double)sk_vec3_dist(z, a1) <= wb + noise + merge + 1e-4);
+            assert_true((double)sk_vec3_dist(z, a0) <= wb + noise + merge + r.markers[k].shift_max_m + 1e-4);
+            checked++;
+        }
+    }
+    assert_true(checked > 100);
+    synth_result_free(&r);
+}
+
+static void test_truth_consistency(void **state)
+{
+    (void)state;
+    check_truth("sheep", "mixed");
+    check_truth("human", "walk");
+}
+
+static void check_rates(const char *model, double occ, double ghosts, double seconds)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    long f;
+    int k;
+    long miss = 0, gh = 0;
+    synth_params_default(&p, model);
+    p.seconds = seconds;
+    p.occlusion = occ;
+    p.ghosts = ghosts;
+    p.merge_mm = 0.0; /* merged samples would count as missing */
+    p.seed = 5U;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    for (f = 0; f < r.n_frames; f++) {
+        for (k = 0; k < r.rec.n_points; k++) {
+            int present = rec_present(&r.rec, f, k);
+            if (k < r.n_markers) {
+                miss += !present;
+            } else {
+                gh += present;
+            }
+        }
+    }
+    {
+        double got_occ = (double)miss / ((double)r.n_frames * r.n_markers);
+        double got_gh = (double)gh / (double)r.n_frames;
+        print_message("%s: occlusion asked %.3f got %.3f; ghosts asked %.2f got %.2f\n", model, occ, got_occ,
+                      ghosts, got_gh);
+        assert_true(fabs(got_occ - occ) <= 0.2 * occ);
+        assert_true(fabs(got_gh - ghosts) <= 0.2 * ghosts);
+        assert_true(fabs(r.stats.occluded_fraction - got_occ) < 1e-9);
+    }
+    synth_result_free(&r);
+}
+
+static void test_artifact_rates(void **state)
+{
+    (void)state;
+    check_rates("sheep", 0.05, 0.5, 30.0);
+    check_rates("sheep", 0.15, 2.0, 20.0);
+    check_rates("human", 0.05, 0.5, 40.0);
+}
+
+static void check_limits(const char *model, const char *motion)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    long f;
+    uint32_t s;
+    const float tol = 2e-3f;
+    synth_params_default(&p, model);
+    snprintf(p.motion, sizeof p.motion, "%s", motion);
+    p.seconds = 8.0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    for (f = 0; f < r.n_frames; f++) {
+        for (s = 1; s < r.model.n_segments; s++) {
+            sk_vec3_t rv = sk_quat_to_rotvec(r.poses[f].q[s]);
+            const sk_segment_t *sg = &r.model.seg[s];
+            assert_true(rv.x >= sg->lim_lo_rad.x - tol && rv.x <= sg->lim_hi_rad.x + tol);
+            assert_true(rv.y >= sg->lim_lo_rad.y - tol && rv.y <= sg->lim_hi_rad.y + tol);
+            assert_true(rv.z >= sg->lim_lo_rad.z - tol && rv.z <= sg->lim_hi_rad.z + tol);
+        }
+    }
+    synth_result_free(&r);
+}
+
+static void test_joint_limits(void **state)
+{
+    (void)state;
+    check_limits("sheep", "mixed");
+    check_limits("sheep", "graze");
+    check_limits("human", "mixed");
+}
+
+static void test_bad_options(void **state)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    (void)state;
+    synth_params_default(&p, "sheep");
+    p.occlusion = -0.1;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, "occlusion"));
+    assert_null(strchr(err, '\n'));
+    synth_params_default(&p, "sheep");
+    p.ghosts = -1.0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    synth_params_default(&p, "sheep");
+    p.n_markers = 0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    synth_params_default(&p, "sheep");
+    snprintf(p.motion, sizeof p.motion, "moonwalk");
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, "motion"));
+    synth_params_default(&p, "giraffe");
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, "model"));
+    synth_params_default(&p, "sheep");
+    p.seconds = 0.0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    synth_result_free(&r);
+}
+
+static void test_cli(void **state)
+{
+    char cmd[1400];
+    const char *build = getenv("BUILD");
+    FILE *f;
+    char line[512] = "";
+    int rc;
+    (void)state;
+    if (build == NULL || build[0] == '\0') {
+        build = "build";
+    }
+    snprintf(cmd, sizeof cmd, "%s/skeltrack synth --model sheep --seconds 1 --occlusion -1 --out %s/x.c3d 2>&1",
+             build, td_tmpdir());
+    f = popen(cmd, "r");
+    if (f == NULL) {
+        skip();
+    }
+    if (fgets(line, sizeof line, f) == NULL) {
+        line[0] = '\0';
+    }
+    rc = pclose(f);
+    if (strstr(line, "not found") != NULL) {
+        skip();
+    }
+    assert_int_not_equal(rc, 0);
+    assert_non_null(strstr(line, "skeltrack: synth:"));
+    /* a good run: frames, truth rows */
+    snprintf(cmd, sizeof cmd,
+             "%s/skeltrack synth --model sheep --seconds 2 --seed 3 --out %s/cli.c3d --truth %s/cli.csv 2>/dev/null"
+             " && wc -l < %s/cli.csv",
+             build, td_tmpdir(), td_tmpdir(), td_tmpdir());
+    f = popen(cmd, "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_int_equal(pclose(f), 0);
+    assert_int_equal(atoi(line), 601);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
+        cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
+        cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
