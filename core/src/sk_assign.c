@@ -22,8 +22,9 @@ static float cost_at(const float *cost, uint32_t n_cols, bool transposed, uint32
     return transposed ? cost[(j * n_cols) + i] : cost[(i * n_cols) + j];
 }
 
-sk_status_t sk_assign_solve(const float *cost, uint32_t n_rows, uint32_t n_cols, int16_t *row_to_col,
-                            sk_assign_work_t *w)
+/* The solve proper, on checked input with n_rows, n_cols >= 1. */
+static sk_status_t assign_core(const float *cost, uint32_t n_rows, uint32_t n_cols, int16_t *row_to_col,
+                               sk_assign_work_t *w)
 {
     sk_status_t st = SK_OK;
     bool transposed;
@@ -31,23 +32,6 @@ sk_status_t sk_assign_solve(const float *cost, uint32_t n_rows, uint32_t n_cols,
     uint32_t m;
     uint32_t i;
     uint32_t j;
-    if ((cost == NULL) || (row_to_col == NULL) || (w == NULL)) {
-        return SK_E_ARG;
-    }
-    if ((n_rows > SK_ASSIGN_MAX) || (n_cols > SK_ASSIGN_MAX)) {
-        return SK_E_DIM;
-    }
-    for (i = 0U; i < n_rows; i++) {
-        row_to_col[i] = -1;
-    }
-    for (i = 0U; (i < (n_rows * n_cols)) && (st == SK_OK); i++) {
-        if (!(cost[i] >= 0.0f) || !(cost[i] < ASSIGN_BIG)) {
-            st = SK_E_NONFINITE;
-        }
-    }
-    if ((st != SK_OK) || (n_rows == 0U) || (n_cols == 0U)) {
-        return st;
-    }
     transposed = (n_rows > n_cols);
     n = transposed ? n_cols : n_rows; /* rows of the solved problem, n <= m */
     m = transposed ? n_rows : n_cols;
@@ -122,17 +106,44 @@ sk_status_t sk_assign_solve(const float *cost, uint32_t n_rows, uint32_t n_cols,
     if (st == SK_OK) {
         for (j = 1U; j <= m; j++) {
             if (w->p[j] > 0) {
-                uint32_t r = (uint32_t)w->p[j] - 1U;
+                uint32_t r = (uint32_t)w->p[j];
+                r -= 1U;
                 if (transposed) {
                     row_to_col[j - 1U] = (int16_t)r;
                 } else {
-                    row_to_col[r] = (int16_t)(j - 1U);
+                    uint32_t c = j - 1U;
+                    row_to_col[r] = (int16_t)c;
                 }
             }
         }
     } else {
         for (i = 0U; i < n_rows; i++) {
             row_to_col[i] = -1;
+        }
+    }
+    return st;
+}
+
+sk_status_t sk_assign_solve(const float *cost, uint32_t n_rows, uint32_t n_cols, int16_t *row_to_col,
+                            sk_assign_work_t *w)
+{
+    sk_status_t st = SK_OK;
+    uint32_t i;
+    if ((cost == NULL) || (row_to_col == NULL) || (w == NULL)) {
+        st = SK_E_ARG;
+    } else if ((n_rows > SK_ASSIGN_MAX) || (n_cols > SK_ASSIGN_MAX)) {
+        st = SK_E_DIM;
+    } else {
+        for (i = 0U; i < n_rows; i++) {
+            row_to_col[i] = -1;
+        }
+        for (i = 0U; (i < (n_rows * n_cols)) && (st == SK_OK); i++) {
+            if (!(cost[i] >= 0.0f) || !(cost[i] < ASSIGN_BIG)) {
+                st = SK_E_NONFINITE;
+            }
+        }
+        if ((st == SK_OK) && (n_rows > 0U) && (n_cols > 0U)) {
+            st = assign_core(cost, n_rows, n_cols, row_to_col, w);
         }
     }
     return st;

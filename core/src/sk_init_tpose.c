@@ -23,9 +23,6 @@
 #define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
 #define TP_ERR_CAP_M 0.10f     /* residual cap per point in the score */
 
-static const float tp_arm_deg[3] = {0.0f, 45.0f, 90.0f};
-static const float tp_scale[3] = {0.94f, 1.0f, 1.06f};
-
 /* closest skin point of segment seg to z, in the segment's frame */
 static sk_vec3_t skin_point_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
 {
@@ -53,6 +50,7 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, float *rms_out)
     float sum = 0.0f;
     uint32_t n = 0U;
     uint32_t occupied = 0U;
+    float score;
     uint8_t occ[SK_MAX_SEGMENTS];
     sp.max_iter = 5U;
     sp.huber_m = 0.03f;
@@ -101,56 +99,57 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, float *rms_out)
     }
     if (n == 0U) {
         *rms_out = TP_ERR_CAP_M;
-        return 1.0e9f;
+        score = 1.0e9f;
+    } else {
+        uint32_t empty = t->model.n_segments - occupied;
+        float mean = sum / (float)n;
+        *rms_out = sqrtf(mean);
+        /* empty segments mean the model does not cover the cloud */
+        score = mean + ((0.0004f * (float)empty) / (float)t->model.n_segments);
     }
-    *rms_out = sqrtf(sum / (float)n);
-    /* empty segments mean the model does not cover the cloud */
-    return (sum / (float)n) + ((0.0004f * (float)(t->model.n_segments - occupied)) / (float)t->model.n_segments);
+    return score;
 }
 
-sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+/* Floor, top, centroid and horizontal major-axis angle of the valid points. */
+typedef struct {
+    float floor_z;
+    float top_z;
+    float cx;
+    float cy;
+    float yaw;
+    uint32_t n;
+} tp_cloud_t;
+
+static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
 {
-    const sk_model_t *ref = t->model_ref;
-    float floor_z = 1.0e9f;
-    float top_z = -1.0e9f;
-    float cx = 0.0f;
-    float cy = 0.0f;
-    float cov[9] = {0.0f};
+    float cov[9] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     float ev[3];
     float evec[9];
-    float yaw0;
-    float h0;
-    float best = 1.0e30f;
-    float best_rms = 1.0f;
-    uint32_t n = 0U;
     uint32_t j;
-    uint32_t hs;
-    uint32_t ia;
-    uint32_t is;
-    uint32_t n_arm;
-    uint32_t n_scale;
-    bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
-    int32_t la = sk_model_find_segment(ref, "l_upperarm");
-    int32_t ra = sk_model_find_segment(ref, "r_upperarm");
+    uint32_t k = 0U;
+    c->floor_z = 1.0e9f;
+    c->top_z = -1.0e9f;
+    c->cx = 0.0f;
+    c->cy = 0.0f;
+    c->n = 0U;
     for (j = 0U; j < t->n_valid; j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
             sk_vec3_t z = t->obs[j];
-            floor_z = (z.z < floor_z) ? z.z : floor_z;
-            top_z = (z.z > top_z) ? z.z : top_z;
-            cx += z.x;
-            cy += z.y;
-            n++;
+            c->floor_z = (z.z < c->floor_z) ? z.z : c->floor_z;
+            c->top_z = (z.z > c->top_z) ? z.z : c->top_z;
+            c->cx += z.x;
+            c->cy += z.y;
+            c->n++;
         }
     }
-    if (n < TP_MIN_POINTS) {
-        return SK_E_CANNOT_INIT;
+    if (c->n > 0U) {
+        c->cx /= (float)c->n;
+        c->cy /= (float)c->n;
     }
-    cx /= (float)n;
-    cy /= (float)n;
     for (j = 0U; j < t->n_valid; j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
-            float dx = t->obs[j].x - cx;
-            float dy = t->obs[j].y - cy;
+            float dx = t->obs[j].x - c->cx;
+            float dy = t->obs[j].y - c->cy;
             cov[0] += dx * dx;
             cov[1] += dx * dy;
             cov[4] += dy * dy;
@@ -159,73 +158,102 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     cov[3] = cov[1];
     cov[8] = 1.0f; /* z is not used: keep the 2-D problem in the top-left block */
     (void)sk_linalg_eig_sym3(cov, ev, evec);
-    {
-        /* the horizontal major axis: the larger of the two xy eigenvalues */
-        uint32_t k = (fabsf(evec[8]) > 0.9f) ? 1U : 0U;
-        float ax = evec[k];
-        float ay = evec[3U + k];
-        yaw0 = atan2f(ay, ax);
+    /* the horizontal major axis: the larger of the two xy eigenvalues */
+    if (fabsf(evec[8]) > 0.9f) {
+        k = 1U;
     }
+    c->yaw = atan2f(evec[3U + k], evec[k]);
+}
+
+/* Place the scaled rest model (arms abducted arm_rad) on the cloud at yaw. */
+static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, float arm_rad, int32_t la,
+                             int32_t ra, float h)
+{
+    sk_vec3_t jc = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_vec3_t jm[SK_MAX_JOINTS];
+    uint32_t i;
+    sk_pose_rest(&t->model, &t->iw.pose);
+    t->iw.pose.q[0] = sk_quat_from_axis_angle(sk_vec3(0.0f, 0.0f, 1.0f), yaw);
+    if ((la >= 0) && (ra >= 0) && (arm_rad > 0.0f)) {
+        t->iw.pose.q[la] = sk_quat_from_rotvec(sk_vec3(arm_rad, 0.0f, 0.0f));
+        t->iw.pose.q[ra] = sk_quat_from_rotvec(sk_vec3(-arm_rad, 0.0f, 0.0f));
+    }
+    /* put the rest model's joint centroid on the cloud's centroid */
+    (void)sk_fk(&t->model, &t->iw.pose, &t->frames);
+    (void)sk_fk_joints(&t->model, &t->frames, jm);
+    for (i = 0U; i < t->model.n_joints; i++) {
+        jc = sk_vec3_add(jc, jm[i]);
+    }
+    jc = sk_vec3_scale(jc, 1.0f / (float)t->model.n_joints);
+    t->iw.pose.root_m.x += c->cx - jc.x;
+    t->iw.pose.root_m.y += c->cy - jc.y;
+    t->iw.pose.root_m.z += c->floor_z - (0.02f * h);
+}
+
+sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+{
+    static const float arm_deg[3] = {0.0f, 45.0f, 90.0f};
+    static const float scale[3] = {0.94f, 1.0f, 1.06f};
+    const sk_model_t *ref = t->model_ref;
+    tp_cloud_t c;
+    sk_status_t st = SK_OK;
+    float yaw0;
+    float h0;
+    float best = 1.0e30f;
+    float best_rms = 1.0f;
+    uint32_t hs;
+    uint32_t ia;
+    uint32_t is;
+    uint32_t n_arm = 1U;
+    uint32_t n_scale = 3U;
+    bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
+    int32_t la = sk_model_find_segment(ref, "l_upperarm");
+    int32_t ra = sk_model_find_segment(ref, "r_upperarm");
+    cloud_stats(t, &c);
+    yaw0 = c.yaw;
     if (biped) {
         /* the major axis is left-right: forward is perpendicular to it */
         yaw0 -= 1.5707963f;
-        h0 = (t->params.height_m > 0.0f) ? t->params.height_m : ((top_z - floor_z) / 0.96f);
-        n_arm = ((la >= 0) && (ra >= 0)) ? 3U : 1U;
+        h0 = (c.top_z - c.floor_z) / 0.96f;
+        if ((la >= 0) && (ra >= 0)) {
+            n_arm = 3U;
+        }
     } else {
-        h0 = (t->params.height_m > 0.0f) ? t->params.height_m : ((top_z - floor_z) / 1.10f);
-        n_arm = 1U;
+        h0 = (c.top_z - c.floor_z) / 1.10f;
     }
-    n_scale = (t->params.height_m > 0.0f) ? 1U : 3U;
-    if (!(h0 > 0.05f) || !(h0 < 5.0f)) {
-        return SK_E_CANNOT_INIT;
+    if (t->params.height_m > 0.0f) {
+        h0 = t->params.height_m;
+        n_scale = 1U;
     }
-    for (hs = 0U; hs < 2U; hs++) {
+    if ((c.n < TP_MIN_POINTS) || !(h0 > 0.05f) || !(h0 < 5.0f)) {
+        st = SK_E_CANNOT_INIT;
+    }
+    for (hs = 0U; (hs < 2U) && (st == SK_OK); hs++) {
         float yaw = yaw0 + ((hs == 0U) ? 0.0f : 3.14159265f);
         for (ia = 0U; ia < n_arm; ia++) {
             for (is = 0U; is < n_scale; is++) {
-                float h = h0 * ((n_scale == 1U) ? 1.0f : tp_scale[is]);
+                float h = h0 * ((n_scale == 1U) ? 1.0f : scale[is]);
                 float rms = 1.0f;
-                float score;
-                sk_quat_t qy = sk_quat_from_axis_angle(sk_vec3(0.0f, 0.0f, 1.0f), yaw);
-                if (sk_model_scale(ref, h, &t->model) != SK_OK) {
-                    continue;
-                }
-                sk_pose_rest(&t->model, &t->iw.pose);
-                t->iw.pose.q[0] = qy;
-                if (biped && (ia > 0U)) {
-                    float a = tp_arm_deg[ia] * 0.017453293f;
-                    t->iw.pose.q[la] = sk_quat_from_rotvec(sk_vec3(a, 0.0f, 0.0f));
-                    t->iw.pose.q[ra] = sk_quat_from_rotvec(sk_vec3(-a, 0.0f, 0.0f));
-                }
-                {
-                    /* put the rest model's joint centroid on the cloud's centroid */
-                    sk_vec3_t jc = sk_vec3(0.0f, 0.0f, 0.0f);
-                    sk_vec3_t jm[SK_MAX_JOINTS];
-                    uint32_t i;
-                    (void)sk_fk(&t->model, &t->iw.pose, &t->frames);
-                    (void)sk_fk_joints(&t->model, &t->frames, jm);
-                    for (i = 0U; i < t->model.n_joints; i++) {
-                        jc = sk_vec3_add(jc, jm[i]);
+                if (sk_model_scale(ref, h, &t->model) == SK_OK) {
+                    float score;
+                    place_hypothesis(t, &c, yaw, arm_deg[ia] * 0.017453293f, la, ra, h);
+                    score = icp_fit(t, &t->iw.pose, &rms);
+                    if (score < best) {
+                        best = score;
+                        best_rms = rms;
+                        t->iw.best_pose = t->iw.pose;
+                        t->iw.best_model = t->model;
                     }
-                    jc = sk_vec3_scale(jc, 1.0f / (float)t->model.n_joints);
-                    t->iw.pose.root_m.x += cx - jc.x;
-                    t->iw.pose.root_m.y += cy - jc.y;
-                    t->iw.pose.root_m.z += floor_z - (0.02f * h);
-                }
-                score = icp_fit(t, &t->iw.pose, &rms);
-                if (score < best) {
-                    best = score;
-                    best_rms = rms;
-                    t->iw.best_pose = t->iw.pose;
-                    t->iw.best_model = t->model;
                 }
             }
         }
     }
-    if (!(best < 1.0e29f) || !(best_rms <= t->params.init_max_rms_m)) {
-        return SK_E_CANNOT_INIT;
+    if ((st == SK_OK) && (!(best < 1.0e29f) || !(best_rms <= t->params.init_max_rms_m))) {
+        st = SK_E_CANNOT_INIT;
     }
-    t->model = t->iw.best_model;
-    *pose = t->iw.best_pose;
-    return SK_OK;
+    if (st == SK_OK) {
+        t->model = t->iw.best_model;
+        *pose = t->iw.best_pose;
+    }
+    return st;
 }

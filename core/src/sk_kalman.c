@@ -104,7 +104,7 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z,
         }
     }
     /* judge only after about two time constants of data */
-    if ((best >= 0.0f) && ((float)mk->seen_frames * dt_s > (2.0f * p->seg_tau_s)) &&
+    if ((best >= 0.0f) && (((float)mk->seen_frames * dt_s) > (2.0f * p->seg_tau_s)) &&
         (mk->spread_own > (p->seg_switch_min_m * p->seg_switch_min_m)) &&
         (mk->spread_own > (p->seg_switch_ratio * best))) {
         uint8_t ns = mk->alt_seg[bk];

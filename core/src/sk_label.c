@@ -28,16 +28,13 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_
             n_cols++;
         }
     }
-    if ((n_rows == 0U) || (n_cols == 0U)) {
-        return 0U;
-    }
     for (i = 0U; i < n_rows; i++) {
         for (j = 0U; j < n_cols; j++) {
             float d2 = sk_vec3_dist2(pred[i], t->obs[t->cols[j]]);
             t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : g2;
         }
     }
-    if (sk_assign_solve(t->cost, n_rows, n_cols, t->r2c, &t->aw) == SK_OK) {
+    if ((n_rows > 0U) && (n_cols > 0U) && (sk_assign_solve(t->cost, n_rows, n_cols, t->r2c, &t->aw) == SK_OK)) {
         for (i = 0U; i < n_rows; i++) {
             int16_t c = t->r2c[i];
             uint32_t cj = (c >= 0) ? (uint32_t)(int32_t)c : 0U;
@@ -129,7 +126,8 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                 candidate_stats(c, &t->frames, z);
                 {
                     float lik = sk_segment_likelihood(&t->model, &t->frames, c->segment, z);
-                    float age_s = (float)(t_us - c->first_us) * 1.0e-6f;
+                    int64_t age_us = t_us - c->first_us;
+                    float age_s = (float)age_us * 1.0e-6f;
                     if ((age_s >= p->new_marker_s) && (lik >= p->lik_min) &&
                         (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
                         uint32_t id = t->n_markers;

@@ -31,8 +31,8 @@ uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z,
 {
     uint32_t best = 0U;
     float bl = -1.0f;
-    uint32_t s;
     if ((m != NULL) && (f != NULL)) {
+        uint32_t s;
         for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
             float l = sk_segment_likelihood(m, f, s, z);
             if (l > bl) {

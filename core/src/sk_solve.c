@@ -39,16 +39,29 @@ void sk_solve_params_default(sk_solve_params_t *p)
     }
 }
 
+static float minf(float a, float b)
+{
+    return (a < b) ? a : b;
+}
+
+static float maxf(float a, float b)
+{
+    return (a > b) ? a : b;
+}
+
 /* Inverse left Jacobian of SO(3) at rotation vector phi. */
 static sk_mat3_t jl_inv(sk_vec3_t phi)
 {
-    sk_mat3_t s = sk_mat3_skew(phi);
-    sk_mat3_t s2 = sk_mat3_mul(s, s);
-    sk_mat3_t r = sk_mat3_identity();
+    sk_mat3_t s;
+    sk_mat3_t s2;
+    sk_mat3_t r;
     float th = sk_vec3_norm(phi);
     float c;
     int i;
     int j;
+    s = sk_mat3_skew(phi);
+    s2 = sk_mat3_mul(s, s);
+    r = sk_mat3_identity();
     if (!(th > 1.0e-3f)) {
         c = 1.0f / 12.0f;
     } else {
@@ -109,10 +122,8 @@ float sk_solve_limit_cost(const sk_model_t *m, const sk_pose_t *pose)
     float c = 0.0f;
     uint32_t s;
     int i;
-    if ((m == NULL) || (pose == NULL)) {
-        return 0.0f;
-    }
-    for (s = 1U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+    uint32_t ns = ((m != NULL) && (pose != NULL)) ? m->n_segments : 0U;
+    for (s = 1U; (s < ns) && (s < SK_MAX_SEGMENTS); s++) {
         if (seg_limited(&m->seg[s])) {
             sk_vec3_t rv = sk_quat_to_rotvec(pose->q[s]);
             for (i = 0; i < 3; i++) {
@@ -144,7 +155,6 @@ static float eval_cost(const sk_model_t *m, const sk_solve_params_t *p, const sk
     float c = 0.0f;
     float data = 0.0f;
     uint32_t k;
-    uint32_t s;
     for (k = 0U; k < n_tg; k++) {
         sk_vec3_t pt = sk_frames_point(f, tg[k].segment, tg[k].local_m);
         float e2 = sk_vec3_dist2(pt, tg[k].target_m);
@@ -158,6 +168,7 @@ static float eval_cost(const sk_model_t *m, const sk_solve_params_t *p, const sk
     }
     c += p->w_limit * sk_solve_limit_cost(m, pose);
     if (prior != NULL) {
+        uint32_t s;
         c += p->w_prior_root * sk_vec3_dist2(pose->root_m, prior->root_m);
         for (s = 0U; s < m->n_segments; s++) {
             sk_vec3_t phi = sk_quat_to_rotvec(sk_quat_mul(pose->q[s], sk_quat_conj(prior->q[s])));
@@ -226,9 +237,10 @@ static void build_normal(const sk_model_t *m, const sk_solve_params_t *p, const 
         for (i = 0U; i < len; i++) {
             uint32_t ri = 3U + (3U * chain[i]);
             sk_vec3_t da = d[i];
-            sk_mat3_t sk = sk_mat3_skew(da);
+            sk_mat3_t sk;
             uint32_t x;
             uint32_t y;
+            sk = sk_mat3_skew(da);
             /* block (a, t) = [d_a]x */
             for (x = 0U; x < 3U; x++) {
                 for (y = 0U; y < 3U; y++) {
@@ -268,8 +280,9 @@ static void build_normal(const sk_model_t *m, const sk_solve_params_t *p, const 
             }
             if (any) {
                 uint32_t par = (uint32_t)m->seg[s].parent;
-                sk_mat3_t a = sk_mat3_mul(jl_inv(rv), sk_mat3_transpose(f->rmat[par]));
+                sk_mat3_t a;
                 uint32_t ri = 3U + (3U * s);
+                a = sk_mat3_mul(jl_inv(rv), sk_mat3_transpose(f->rmat[par]));
                 for (i = 0; i < 3; i++) {
                     float e = limit_excess(&m->seg[s], rv, i);
                     if (fabsf(e) > 0.0f) {
@@ -360,9 +373,37 @@ static bool pose_finite(const sk_model_t *m, const sk_pose_t *x)
     return ok;
 }
 
-sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
-                          uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
-                          sk_solve_info_t *info)
+static sk_status_t check_input(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
+                               uint32_t n_tg, const sk_pose_t *prior, const sk_pose_t *pose,
+                               const sk_solve_work_t *w)
+{
+    sk_status_t st = SK_OK;
+    uint32_t k;
+    if ((m == NULL) || (p == NULL) || (pose == NULL) || (w == NULL) || ((tg == NULL) && (n_tg > 0U))) {
+        st = SK_E_ARG;
+    } else if ((n_tg > SK_MAX_TARGETS) || (m->n_segments == 0U) || (m->n_segments > SK_MAX_SEGMENTS)) {
+        st = SK_E_DIM;
+    } else if (!pose_finite(m, pose) || ((prior != NULL) && !pose_finite(m, prior))) {
+        st = SK_E_NONFINITE;
+    } else {
+        for (k = 0U; (k < n_tg) && (st == SK_OK); k++) {
+            if (tg[k].segment >= m->n_segments) {
+                st = SK_E_DIM;
+            } else if (!sk_vec3_isfinite(tg[k].target_m) || !sk_vec3_isfinite(tg[k].local_m) ||
+                       !(tg[k].weight > 0.0f) || !(tg[k].weight < 1.0e6f)) {
+                st = SK_E_NONFINITE;
+            } else {
+                /* ok */
+            }
+        }
+    }
+    return st;
+}
+
+/* The optimization proper, on checked input. */
+static sk_status_t solve_core(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
+                              uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
+                              sk_solve_info_t *info)
 {
     sk_status_t st = SK_OK;
     sk_frames_t *tf;
@@ -375,24 +416,6 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
     float data = 0.0f;
     float lambda = LM_LAMBDA0;
     bool converged = false;
-    if ((m == NULL) || (p == NULL) || (pose == NULL) || (w == NULL) || ((tg == NULL) && (n_tg > 0U))) {
-        return SK_E_ARG;
-    }
-    if ((n_tg > SK_MAX_TARGETS) || (m->n_segments == 0U) || (m->n_segments > SK_MAX_SEGMENTS)) {
-        return SK_E_DIM;
-    }
-    if (!pose_finite(m, pose) || ((prior != NULL) && !pose_finite(m, prior))) {
-        return SK_E_NONFINITE;
-    }
-    for (k = 0U; k < n_tg; k++) {
-        if (tg[k].segment >= m->n_segments) {
-            return SK_E_DIM;
-        }
-        if (!sk_vec3_isfinite(tg[k].target_m) || !sk_vec3_isfinite(tg[k].local_m) || !(tg[k].weight > 0.0f) ||
-            !(tg[k].weight < 1.0e6f)) {
-            return SK_E_NONFINITE;
-        }
-    }
     n = 3U + (3U * m->n_segments);
     max_iter = ((p->max_iter >= 1U) && (p->max_iter <= SK_SOLVE_MAX_ITER)) ? p->max_iter : SK_SOLVE_MAX_ITER;
 
@@ -444,7 +467,7 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
                 }
             }
             if (!accepted && !converged) {
-                lambda = ((lambda * 4.0f) < LM_LAMBDA_MAX) ? (lambda * 4.0f) : LM_LAMBDA_MAX;
+                lambda = minf(lambda * 4.0f, LM_LAMBDA_MAX);
             }
         }
         if (!accepted) {
@@ -464,7 +487,7 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
             *pose = w->trial;
             w->frames = *tf;
             cost = eval_cost(m, p, tg, n_tg, prior, pose, &w->frames, w->constrained, w->rw, &data);
-            lambda = ((lambda / 3.0f) > LM_LAMBDA_MIN) ? (lambda / 3.0f) : LM_LAMBDA_MIN;
+            lambda = maxf(lambda / 3.0f, LM_LAMBDA_MIN);
             if ((maxstep < p->tol_step) || (dec <= (p->tol_cost_rel * (cost + 1.0e-12f)))) {
                 converged = true;
             }
@@ -478,6 +501,24 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
         info->cost_data = data;
         info->iterations = it;
         info->n_targets = n_tg;
+    }
+    return st;
+}
+
+sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
+                          uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
+                          sk_solve_info_t *info)
+{
+    sk_status_t st = check_input(m, p, tg, n_tg, prior, pose, w);
+    if (st == SK_OK) {
+        st = solve_core(m, p, tg, n_tg, prior, pose, w, info);
+    } else if (info != NULL) {
+        info->cost = 0.0f;
+        info->cost_data = 0.0f;
+        info->iterations = 0U;
+        info->n_targets = n_tg;
+    } else {
+        /* nothing to report */
     }
     return st;
 }

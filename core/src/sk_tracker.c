@@ -9,12 +9,9 @@
 #include <stddef.h>
 #include <string.h>
 
-void sk_params_default(sk_params_t *p)
+static void params_fill(sk_params_t *p)
 {
-    if (p == NULL) {
-        return;
-    }
-    p->init_method = (uint32_t)SK_INIT_TPOSE;
+    p->init_method = SK_INIT_TPOSE;
     p->update = true;
     p->gate_pred_m = 0.03f;
     p->gate_skel_m = 0.04f;
@@ -39,9 +36,17 @@ void sk_params_default(sk_params_t *p)
     sk_solve_params_default(&p->solve);
 }
 
+void sk_params_default(sk_params_t *p)
+{
+    if (p != NULL) {
+        params_fill(p);
+    }
+}
+
 static bool params_ok(const sk_params_t *p)
 {
-    return (p->init_method <= (uint32_t)SK_INIT_EXTERNAL) && (p->gate_pred_m > 0.0f) &&
+    return ((p->init_method == SK_INIT_TPOSE) || (p->init_method == SK_INIT_KMEANS) ||
+            (p->init_method == SK_INIT_POSEDB) || (p->init_method == SK_INIT_EXTERNAL)) && (p->gate_pred_m > 0.0f) &&
            (p->gate_pred_m < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) &&
            (p->outlier_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->lik_min >= 0.0f) &&
            (p->lik_min <= 1.0f) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
@@ -57,66 +62,68 @@ sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_mode
 {
     sk_status_t st;
     if ((t == NULL) || (m == NULL)) {
-        return SK_E_ARG;
-    }
-    st = sk_model_validate(m);
-    if (st != SK_OK) {
-        return st;
-    }
-    (void)memset(t, 0, sizeof *t);
-    if (p != NULL) {
-        if (!params_ok(p)) {
-            return SK_E_ARG;
-        }
-        t->params = *p;
+        st = SK_E_ARG;
     } else {
-        sk_params_default(&t->params);
+        st = sk_model_validate(m);
+        if ((st == SK_OK) && (p != NULL) && !params_ok(p)) {
+            st = SK_E_ARG;
+        }
     }
-    t->model_ref = m;
-    t->model = *m;
-    sk_pose_rest(&t->model, &t->pose);
-    t->pose_prev = t->pose;
-    (void)sk_fk(&t->model, &t->pose, &t->frames);
-    return SK_OK;
+    if (st == SK_OK) {
+        (void)memset(t, 0, sizeof *t);
+        if (p != NULL) {
+            t->params = *p;
+        } else {
+            params_fill(&t->params);
+        }
+        t->model_ref = m;
+        t->model = *m;
+        sk_pose_rest(&t->model, &t->pose);
+        t->pose_prev = t->pose;
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+    }
+    return st;
 }
 
 void sk_tracker_reset(sk_tracker_t *t)
 {
-    uint32_t k;
-    if (t == NULL) {
-        return;
-    }
-    t->initialized = 0U;
-    t->n_markers = 0U;
-    t->bad_run = 0U;
-    t->lambda_count = 0U;
-    t->lambda_pos = 0U;
-    t->lambda_sum = 0.0f;
-    t->cost_level = 0.0f;
-    for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
-        t->cand[k].active = 0U;
+    if (t != NULL) {
+        uint32_t k;
+        t->initialized = 0U;
+        t->n_markers = 0U;
+        t->bad_run = 0U;
+        t->lambda_count = 0U;
+        t->lambda_pos = 0U;
+        t->lambda_sum = 0.0f;
+        t->cost_level = 0.0f;
+        for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
+            t->cand[k].active = 0U;
+        }
     }
 }
 
 sk_status_t sk_tracker_set_pose(sk_tracker_t *t, const sk_pose_t *pose, float height_m)
 {
+    sk_status_t st = SK_OK;
     uint32_t s;
     if ((t == NULL) || (pose == NULL) || !(height_m > 0.01f) || !(height_m < 10.0f)) {
-        return SK_E_ARG;
-    }
-    if (!sk_vec3_isfinite(pose->root_m)) {
-        return SK_E_NONFINITE;
-    }
-    for (s = 0U; s < t->model_ref->n_segments; s++) {
-        if (isfinite(pose->q[s].w + pose->q[s].x + pose->q[s].y + pose->q[s].z) == 0) {
-            return SK_E_NONFINITE;
+        st = SK_E_ARG;
+    } else if (!sk_vec3_isfinite(pose->root_m)) {
+        st = SK_E_NONFINITE;
+    } else {
+        for (s = 0U; (s < t->model_ref->n_segments) && (st == SK_OK); s++) {
+            if (isfinite(pose->q[s].w + pose->q[s].x + pose->q[s].y + pose->q[s].z) == 0) {
+                st = SK_E_NONFINITE;
+            }
         }
     }
-    t->ext_pose = *pose;
-    t->ext_height_m = height_m;
-    t->ext_pose_set = true;
-    sk_tracker_reset(t);
-    return SK_OK;
+    if (st == SK_OK) {
+        t->ext_pose = *pose;
+        t->ext_height_m = height_m;
+        t->ext_pose_set = true;
+        sk_tracker_reset(t);
+    }
+    return st;
 }
 
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
@@ -136,7 +143,8 @@ static uint32_t frame_prepare(sk_tracker_t *t, const sk_frame_t *in)
     float d2 = t->params.dup_m * t->params.dup_m;
     t->n_valid = in->n_obs;
     for (j = 0U; j < in->n_obs; j++) {
-        sk_vec3_t z = sk_vec3(in->xyz[3U * j], in->xyz[(3U * j) + 1U], in->xyz[(3U * j) + 2U]);
+        size_t b = (size_t)j * 3U;
+        sk_vec3_t z = sk_vec3(in->xyz[b], in->xyz[b + 1U], in->xyz[b + 2U]);
         t->obs[j] = z;
         t->obs_label[j] = SK_LABEL_NONE;
         /* 1e4 m bounds every coordinate a capture volume can give */
@@ -208,10 +216,10 @@ static sk_status_t run_init(sk_tracker_t *t, sk_pose_t *pose)
 {
     sk_status_t st = SK_E_CANNOT_INIT;
     switch (t->params.init_method) {
-    case (uint32_t)SK_INIT_TPOSE:
+    case SK_INIT_TPOSE:
         st = sk_init_tpose(t, pose);
         break;
-    case (uint32_t)SK_INIT_EXTERNAL:
+    case SK_INIT_EXTERNAL:
         if (t->ext_pose_set) {
             st = sk_model_scale(t->model_ref, t->ext_height_m, &t->model);
             if (st == SK_OK) {
@@ -467,42 +475,42 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         out->flags |= SK_RF_LOST;
         publish(t, out, false);
         sk_tracker_reset(t);
-        return SK_E_LOST;
+        st = SK_E_LOST;
+    } else {
+        out->flags |= SK_RF_TRACKING;
+        publish(t, out, !bad);
+        st = SK_OK;
     }
-    out->flags |= SK_RF_TRACKING;
-    publish(t, out, !bad);
-    return SK_OK;
+    return st;
 }
 
-sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *out)
+/* Checks that skip a frame before it touches the tracker's state. */
+static sk_status_t frame_check(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *out)
 {
     sk_status_t st = SK_OK;
-    uint32_t n_ok;
-    if ((t == NULL) || (in == NULL) || (out == NULL)) {
-        return SK_E_ARG;
-    }
-    result_clear(out, in->t_us, in->n_obs);
-    t->count.frames++;
     if (in->n_obs > SK_MAX_OBS) {
         t->count.capacity_frames++;
         t->count.bad_frames++;
         out->flags = SK_RF_BAD_FRAME;
-        out->status = SK_E_CAPACITY;
-        return SK_E_CAPACITY;
-    }
-    if ((in->n_obs > 0U) && (in->xyz == NULL)) {
-        out->status = SK_E_ARG;
-        return SK_E_ARG;
-    }
-    if (t->have_time && !(in->t_us > t->t_prev_us)) {
+        st = SK_E_CAPACITY;
+    } else if ((in->n_obs > 0U) && (in->xyz == NULL)) {
+        st = SK_E_ARG;
+    } else if (t->have_time && !(in->t_us > t->t_prev_us)) {
         t->count.time_frames++;
         t->count.bad_frames++;
         out->flags = SK_RF_BAD_FRAME;
-        out->status = SK_E_TIME;
-        return SK_E_TIME;
+        st = SK_E_TIME;
+    } else {
+        /* processed */
     }
+    return st;
+}
+
+static void frame_time(sk_tracker_t *t, int64_t t_us)
+{
     if (t->have_time) {
-        float dt = (float)(in->t_us - t->t_prev_us) * 1.0e-6f;
+        int64_t d_us = t_us - t->t_prev_us;
+        float dt = (float)d_us * 1.0e-6f;
         t->dt_s = (dt < 0.5f) ? dt : 0.5f;
         if (dt > 0.1f) {
             /* a long gap: velocities mean nothing any more */
@@ -514,31 +522,52 @@ sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *
     } else {
         t->dt_s = 0.01f;
     }
-    t->t_prev_us = in->t_us;
+    t->t_prev_us = t_us;
     t->have_time = true;
-    n_ok = frame_prepare(t, in);
-    if (n_ok == 0U) {
-        t->count.empty_frames++;
-        out->flags |= SK_RF_EMPTY;
-    }
-    if (t->initialized == 0U) {
-        sk_pose_t pose;
-        sk_pose_rest(&t->model, &pose);
-        st = (n_ok > 0U) ? run_init(t, &pose) : SK_E_CANNOT_INIT;
-        if (st == SK_OK) {
-            start_from_pose(t, &pose);
-            t->count.inits++;
-            out->flags |= SK_RF_INIT | SK_RF_TRACKING;
-            out->cost = 0.0f;
-            publish(t, out, true);
-        } else {
-            t->count.init_failures++;
-            publish(t, out, false);
-            st = SK_E_NOT_INITIALIZED;
-        }
+}
+
+static sk_status_t init_frame(sk_tracker_t *t, sk_result_t *out, uint32_t n_ok)
+{
+    sk_pose_t pose;
+    sk_status_t st;
+    sk_pose_rest(&t->model, &pose);
+    st = (n_ok > 0U) ? run_init(t, &pose) : SK_E_CANNOT_INIT;
+    if (st == SK_OK) {
+        start_from_pose(t, &pose);
+        t->count.inits++;
+        out->flags |= SK_RF_INIT | SK_RF_TRACKING;
+        out->cost = 0.0f;
+        publish(t, out, true);
     } else {
-        st = track_frame(t, out, in->t_us);
+        t->count.init_failures++;
+        publish(t, out, false);
+        st = SK_E_NOT_INITIALIZED;
     }
-    out->status = st;
+    return st;
+}
+
+sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *out)
+{
+    sk_status_t st = SK_E_ARG;
+    if ((t != NULL) && (in != NULL) && (out != NULL)) {
+        result_clear(out, in->t_us, in->n_obs);
+        t->count.frames++;
+        st = frame_check(t, in, out);
+        if (st == SK_OK) {
+            uint32_t n_ok;
+            frame_time(t, in->t_us);
+            n_ok = frame_prepare(t, in);
+            if (n_ok == 0U) {
+                t->count.empty_frames++;
+                out->flags |= SK_RF_EMPTY;
+            }
+            if (t->initialized == 0U) {
+                st = init_frame(t, out, n_ok);
+            } else {
+                st = track_frame(t, out, in->t_us);
+            }
+        }
+        out->status = st;
+    }
     return st;
 }

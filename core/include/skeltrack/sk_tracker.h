@@ -78,7 +78,7 @@ typedef struct {
 } sk_frame_t;
 
 typedef struct {
-    uint32_t init_method;    /* sk_init_method_t */
+    sk_init_method_t init_method;
     bool update;             /* Kalman update of offsets and segments (paper VI) */
     float gate_pred_m;       /* stage-1 gate around a marker's predicted position */
     float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
