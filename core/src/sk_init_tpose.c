@@ -248,6 +248,7 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
             }
         }
     }
+    t->iw.best_rms_m = best_rms;
     if ((st == SK_OK) && (!(best < 1.0e29f) || !(best_rms <= t->params.init_max_rms_m))) {
         st = SK_E_CANNOT_INIT;
     }

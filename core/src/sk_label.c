@@ -13,15 +13,15 @@
 #include <math.h>
 #include <stddef.h>
 
-/* Assign rows (markers, predicted positions pred[]) to the still-unlabeled
- * valid observations; returns the number of labels made. */
-static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows, float gate_m)
+/* Assign rows (markers, predicted positions pred[], gates gate[]) to the
+ * still-unlabeled valid observations; returns the number of labels made.
+ * A row's cost is truncated at its own gate: that is its "unassigned" cost. */
+static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows)
 {
     uint32_t n_cols = 0U;
     uint32_t i;
     uint32_t j;
     uint32_t made = 0U;
-    float g2 = gate_m * gate_m;
     for (j = 0U; j < t->n_valid; j++) {
         if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
             t->cols[n_cols] = (int16_t)j;
@@ -29,6 +29,7 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_
         }
     }
     for (i = 0U; i < n_rows; i++) {
+        float g2 = gate[i] * gate[i];
         for (j = 0U; j < n_cols; j++) {
             float d2 = sk_vec3_dist2(pred[i], t->obs[t->cols[j]]);
             t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : g2;
@@ -38,7 +39,7 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_
         for (i = 0U; i < n_rows; i++) {
             int16_t c = t->r2c[i];
             uint32_t cj = (c >= 0) ? (uint32_t)(int32_t)c : 0U;
-            if ((c >= 0) && (t->cost[(i * n_cols) + cj] < g2)) {
+            if ((c >= 0) && (t->cost[(i * n_cols) + cj] < (gate[i] * gate[i]))) {
                 uint32_t o = (uint32_t)t->cols[cj];
                 uint32_t mk = (uint32_t)t->rows[i];
                 t->obs_label[o] = (int16_t)mk;
@@ -56,15 +57,19 @@ void sk_label_stage_pred(sk_tracker_t *t)
     uint32_t m;
     /* predicted positions live in the solver's target array for now */
     sk_vec3_t *pred = t->iw.pred;
+    float *gate = t->iw.gate;
     for (m = 0U; m < t->n_markers; m++) {
         const sk_marker_t *mk = &t->marker[m];
         if ((mk->active != 0U) && (mk->seen_last != 0U)) {
-            pred[n_rows] = sk_vec3_add(mk->pos_m, sk_vec3_scale(mk->vel_mps, t->dt_s));
+            sk_vec3_t step = sk_vec3_scale(mk->vel_mps, t->dt_s);
+            pred[n_rows] = sk_vec3_add(mk->pos_m, step);
+            /* the prediction is less certain the faster the marker moves */
+            gate[n_rows] = t->params.gate_pred_m + (t->params.gate_speed_k * sk_vec3_norm(step));
             t->rows[n_rows] = (int16_t)m;
             n_rows++;
         }
     }
-    (void)assign_gated(t, pred, n_rows, t->params.gate_pred_m);
+    (void)assign_gated(t, pred, gate, n_rows);
 }
 
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
@@ -72,15 +77,29 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
     uint32_t n_rows = 0U;
     uint32_t m;
     sk_vec3_t *pred = t->iw.pred;
+    float *gate = t->iw.gate;
+    uint8_t seen_seg[SK_MAX_SEGMENTS];
+    for (m = 0U; m < SK_MAX_SEGMENTS; m++) {
+        seen_seg[m] = 0U;
+    }
+    for (m = 0U; m < t->n_markers; m++) {
+        if (t->marker_obs[m] >= 0) {
+            seen_seg[t->marker[m].segment] = 1U;
+        }
+    }
     for (m = 0U; m < t->n_markers; m++) {
         const sk_marker_t *mk = &t->marker[m];
         if ((mk->active != 0U) && (t->marker_obs[m] < 0)) {
             pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
+            /* a segment without any labeled marker is only held by the prior:
+             * its prediction is poor, so look wider (outliers are dropped
+             * after the solve) */
+            gate[n_rows] = (seen_seg[mk->segment] != 0U) ? t->params.gate_skel_m : t->params.gate_skel_wide_m;
             t->rows[n_rows] = (int16_t)m;
             n_rows++;
         }
     }
-    return assign_gated(t, pred, n_rows, t->params.gate_skel_m);
+    return assign_gated(t, pred, gate, n_rows);
 }
 
 static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z)
@@ -128,7 +147,10 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                     float lik = sk_segment_likelihood(&t->model, &t->frames, c->segment, z);
                     int64_t age_us = t_us - c->first_us;
                     float age_s = (float)age_us * 1.0e-6f;
-                    if ((age_s >= p->new_marker_s) && (lik >= p->lik_min) &&
+                    if ((c->frames >= 20U) && (c->local_spread > (0.02f * 0.02f))) {
+                        /* it does not ride this segment: start over on the best one now */
+                        c->active = 0U;
+                    } else if ((age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
                         (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
                         uint32_t id = t->n_markers;
                         sk_marker_t *mk = &t->marker[id];

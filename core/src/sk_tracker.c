@@ -14,11 +14,14 @@ static void params_fill(sk_params_t *p)
     p->init_method = SK_INIT_TPOSE;
     p->update = true;
     p->gate_pred_m = 0.03f;
+    p->gate_speed_k = 0.5f;
     p->gate_skel_m = 0.04f;
+    p->gate_skel_wide_m = 0.04f;
     p->outlier_m = 0.05f;
     p->dup_m = 0.0005f;
     p->new_marker_s = 0.5f;
     p->lik_min = 0.3f;
+    p->lik_init_min = 0.005f;
     p->lost_frames = 10U;
     p->lost_min_fraction = 0.25f;
     p->lost_cost_m = 0.04f;
@@ -32,7 +35,7 @@ static void params_fill(sk_params_t *p)
     p->seg_switch_min_m = 0.015f;
     p->seg_tau_s = 1.0f;
     p->height_m = 0.0f;
-    p->init_max_rms_m = 0.03f;
+    p->init_max_rms_m = 0.05f;
     sk_solve_params_default(&p->solve);
 }
 
@@ -47,9 +50,10 @@ static bool params_ok(const sk_params_t *p)
 {
     return ((p->init_method == SK_INIT_TPOSE) || (p->init_method == SK_INIT_KMEANS) ||
             (p->init_method == SK_INIT_POSEDB) || (p->init_method == SK_INIT_EXTERNAL)) && (p->gate_pred_m > 0.0f) &&
-           (p->gate_pred_m < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) &&
+           (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
+           (p->gate_skel_wide_m < 10.0f) &&
            (p->outlier_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->lik_min >= 0.0f) &&
-           (p->lik_min <= 1.0f) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
+           (p->lik_min <= 1.0f) && (p->lik_init_min >= 0.0f) && (p->lik_init_min <= p->lik_min) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
            (p->lost_cost_m > 0.0f) && (p->kf_fast_q >= 0.0f) && (p->kf_fast_r > 0.0f) && (p->kf_slow_q >= 0.0f) &&
            (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
            (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
@@ -182,7 +186,7 @@ static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
         if ((t->obs_state[j] == SK_OBS_VALID) && (t->n_markers < SK_MAX_MARKERS)) {
             float lik;
             uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-            if (lik >= t->params.lik_min) {
+            if (lik >= t->params.lik_init_min) {
                 uint32_t id = t->n_markers;
                 sk_marker_t *mk = &t->marker[id];
                 (void)memset(mk, 0, sizeof *mk);

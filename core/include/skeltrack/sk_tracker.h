@@ -81,11 +81,14 @@ typedef struct {
     sk_init_method_t init_method;
     bool update;             /* Kalman update of offsets and segments (paper VI) */
     float gate_pred_m;       /* stage-1 gate around a marker's predicted position */
+    float gate_speed_k;      /* stage-1 gate grows by this times the predicted step */
     float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
+    float gate_skel_wide_m;  /* the same for segments with no labeled marker this frame */
     float outlier_m;         /* a labeled point further than this from its marker is dropped */
     float dup_m;             /* points closer than this are duplicates */
     float new_marker_s;      /* a point must persist this long to become a marker */
     float lik_min;           /* segment likelihood at or above which a point is on the body */
+    float lik_init_min;      /* lower bound at initialization and for rigidly riding new points */
     uint32_t lost_frames;    /* bad frames in a row that make a lost track */
     float lost_min_fraction; /* labeled share of markers below which a frame is bad */
     float lost_cost_m;       /* RMS residual per labeled marker above which a frame is bad */
@@ -172,11 +175,13 @@ typedef struct {
 /* Work areas of the initializations, one at a time. */
 typedef struct {
     sk_vec3_t pred[SK_MAX_OBS];   /* predicted marker positions while labeling */
+    float gate[SK_MAX_OBS];       /* their gates */
     uint8_t obs_seg[SK_MAX_OBS];
     float obs_lik[SK_MAX_OBS];
     sk_pose_t best_pose;
     sk_pose_t pose;
     sk_model_t best_model;
+    float best_rms_m;   /* fit RMS of the last standing-start attempt */
 } sk_init_work_t;
 
 typedef struct {
