@@ -112,6 +112,28 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
     c->pos_m = z;
 }
 
+/* A candidate that rode its segment long enough becomes marker n_markers,
+ * labeled with observation j of this frame. */
+static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j)
+{
+    uint32_t id = t->n_markers;
+    sk_marker_t *mk = &t->marker[id];
+    mk->active = 1U;
+    mk->segment = c->segment;
+    mk->seen_last = 0U;
+    mk->unseen_frames = 0U;
+    mk->seen_frames = 0U;
+    mk->pos_m = t->obs[j];
+    mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
+    sk_kalman_marker_alts(mk, &t->model);
+    t->n_markers++;
+    t->obs_label[j] = (int16_t)id;
+    t->marker_obs[id] = (int16_t)j;
+    t->count.new_markers++;
+    c->active = 0U;
+}
+
 void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
 {
     const sk_params_t *p = &t->params;
@@ -151,23 +173,10 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                         /* it does not ride this segment: start over on the best one now */
                         c->active = 0U;
                     } else if ((age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
-                        (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
-                        uint32_t id = t->n_markers;
-                        sk_marker_t *mk = &t->marker[id];
-                        mk->active = 1U;
-                        mk->segment = c->segment;
-                        mk->seen_last = 0U;
-                        mk->unseen_frames = 0U;
-                        mk->seen_frames = 0U;
-                        mk->pos_m = z;
-                        mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
-                        sk_kalman_marker_start(mk, c->local_mean, p->kf_init_var);
-                        sk_kalman_marker_alts(mk, &t->model);
-                        t->n_markers++;
-                        t->obs_label[j] = (int16_t)id;
-                        t->marker_obs[id] = (int16_t)j;
-                        t->count.new_markers++;
-                        c->active = 0U;
+                               (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
+                        promote(t, c, j);
+                    } else {
+                        /* keep following it */
                     }
                 }
             } else {
