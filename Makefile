@@ -20,7 +20,7 @@ FPFLAGS  = -ffp-contract=off -fno-fast-math
 CPPFLAGS_CORE = -Icore/include
 CFLAGS_CORE   = $(STD) $(WARN) $(OPT) $(FPFLAGS) -fstack-usage $(EXTRA_CFLAGS)
 CFLAGS_HOST   = -std=c99 -D_POSIX_C_SOURCE=200809L $(HOSTWARN) $(OPT) $(FPFLAGS) $(EXTRA_CFLAGS)
-LDLIBS_HOST   = -lm
+LDLIBS_HOST   = -lm -lpthread -Wl,-z,now
 
 CORE_SRC  := $(wildcard core/src/*.c)
 CORE_OBJ  := $(patsubst core/src/%.c,$(BUILD)/core/%.o,$(CORE_SRC))
@@ -40,7 +40,7 @@ SUPPORT_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(SUPPORT_SRC))
 TEST_BIN  := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC)) \
              $(patsubst tests/integration/%.c,$(BUILD)/tests/%,$(INTEG_SRC))
 
-.PHONY: all test check demo clean cmocka tests-build
+.PHONY: all test check demo clean cmocka tests-build bench
 all: $(BUILD)/skeltrack $(CORE_LIB)
 
 $(BUILD)/core/%.o: core/src/%.c $(wildcard core/include/skeltrack/*.h)
@@ -97,8 +97,10 @@ check: cmocka
 	@BUILD="$(BUILD)" CC="$(CC)" DATA="$(DATA)" MAKE="$(MAKE)" bash tools/check.sh $(CHECK_GATES)
 
 demo: all
-	@echo "make demo arrives with online tracking (issue: online tracking end to end)."
-	@echo "Until then: build/skeltrack models, build/skeltrack info FILE, build/skeltrack convert IN OUT"
+	@BUILD=$(BUILD) sh tools/demo.sh
+
+bench: all
+	@BUILD=$(BUILD) sh tools/bench.sh
 
 clean:
 	rm -rf $(BUILD)

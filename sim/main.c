@@ -19,6 +19,7 @@ static const cmd_t cmds[] = {
     {"models", cmd_models, "[NAME|FILE]        the built-in skeleton models, their segments and joints"},
     {"synth", cmd_synth, "--model M ...        synthetic recording with ground truth"},
     {"track", cmd_track, "--model M --in REC  label and solve a recording online"},
+    {"bench", cmd_bench, "[--quick]            measure the tracker on this machine"},
 };
 
 void cli_error(const char *fmt, ...)

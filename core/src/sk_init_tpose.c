@@ -167,7 +167,7 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
 
 /* Place the scaled rest model (arms abducted arm_rad) on the cloud at yaw. */
 static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, float arm_rad, int32_t la,
-                             int32_t ra, float h)
+                             int32_t ra, float h, float dz)
 {
     sk_vec3_t jc = sk_vec3(0.0f, 0.0f, 0.0f);
     sk_vec3_t jm[SK_MAX_JOINTS];
@@ -187,13 +187,14 @@ static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, fl
     jc = sk_vec3_scale(jc, 1.0f / (float)t->model.n_joints);
     t->iw.pose.root_m.x += c->cx - jc.x;
     t->iw.pose.root_m.y += c->cy - jc.y;
-    t->iw.pose.root_m.z += c->floor_z - (0.02f * h);
+    t->iw.pose.root_m.z += (c->floor_z - (0.02f * h)) + dz;
 }
 
 sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
 {
     static const float arm_deg[3] = {0.0f, 45.0f, 90.0f};
     static const float scale[3] = {0.94f, 1.0f, 1.06f};
+    static const float fine_scale[3] = {0.97f, 1.0f, 1.03f};
     const sk_model_t *ref = t->model_ref;
     tp_cloud_t c;
     sk_status_t st = SK_OK;
@@ -201,6 +202,9 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     float h0;
     float best = 1.0e30f;
     float best_rms = 1.0f;
+    float best_yaw = 0.0f;
+    float best_h = 1.0f;
+    uint32_t best_arm = 0U;
     uint32_t hs;
     uint32_t ia;
     uint32_t is;
@@ -236,14 +240,38 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
                 float rms = 1.0f;
                 if (sk_model_scale(ref, h, &t->model) == SK_OK) {
                     float score;
-                    place_hypothesis(t, &c, yaw, arm_deg[ia] * 0.017453293f, la, ra, h);
+                    place_hypothesis(t, &c, yaw, arm_deg[ia] * 0.017453293f, la, ra, h, 0.0f);
                     score = icp_fit(t, &t->iw.pose, &rms);
                     if (score < best) {
                         best = score;
                         best_rms = rms;
+                        best_yaw = yaw;
+                        best_arm = ia;
+                        best_h = h;
                         t->iw.best_pose = t->iw.pose;
                         t->iw.best_model = t->model;
                     }
+                }
+            }
+        }
+    }
+    /* refine the winner: finer scale and height above the floor, which the
+     * cylinders of the legs and trunk hardly constrain on their own */
+    for (is = 0U; (is < 3U) && (st == SK_OK) && (best < 1.0e29f); is++) {
+        uint32_t iz;
+        for (iz = 0U; iz < 5U; iz++) {
+            float h = best_h * fine_scale[is];
+            float dz = (0.025f * (float)iz) - 0.05f;
+            float rms = 1.0f;
+            if (((is != 1U) || (iz != 2U)) && (sk_model_scale(ref, h, &t->model) == SK_OK)) {
+                float score;
+                place_hypothesis(t, &c, best_yaw, arm_deg[best_arm] * 0.017453293f, la, ra, h, dz);
+                score = icp_fit(t, &t->iw.pose, &rms);
+                if (score < best) {
+                    best = score;
+                    best_rms = rms;
+                    t->iw.best_pose = t->iw.pose;
+                    t->iw.best_model = t->model;
                 }
             }
         }
