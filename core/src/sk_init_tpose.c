@@ -205,6 +205,7 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     float best_yaw = 0.0f;
     float best_h = 1.0f;
     uint32_t best_arm = 0U;
+    bool refine;
     uint32_t hs;
     uint32_t ia;
     uint32_t is;
@@ -257,7 +258,8 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     }
     /* refine the winner: finer scale and height above the floor, which the
      * cylinders of the legs and trunk hardly constrain on their own */
-    for (is = 0U; (is < 3U) && (st == SK_OK) && (best < 1.0e29f); is++) {
+    refine = (st == SK_OK) && (best < 1.0e29f);
+    for (is = 0U; (is < 3U) && refine; is++) {
         uint32_t iz;
         for (iz = 0U; iz < 5U; iz++) {
             float h = best_h * fine_scale[is];
