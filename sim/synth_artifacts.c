@@ -189,6 +189,11 @@ static long poisson(synth_rng_t *g, double lambda)
     return k - 1;
 }
 
+static double clampd_art(double v, double lo, double hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
 typedef struct {
     long left;        /* frames still to live; 0 = free slot */
     int anchor;       /* marker it rides (-1: fixed in the world) */
@@ -546,7 +551,14 @@ int synth_artifacts(synth_result_t *out, char *err, size_t errlen)
                 }
             }
             if (slots > 0) {
-                long births = poisson(&gg, lambda);
+                /* Births follow the asked rate with a slow feedback on the
+                 * samples produced so far: 10 % of the ghosts live 0.1-0.3 s
+                 * and carry ~70 % of the samples, so an open-loop Poisson
+                 * process missed the asked rate by +-10-15 % over 20-40 s
+                 * (e.g. 0.44 for 0.5). The feedback window is 2 s. */
+                double win = 2.0 * rate * p->ghosts;
+                double corr = 1.0 + (p->ghosts * (double)f - (double)ghost_samples) / (win > 1.0 ? win : 1.0);
+                long births = poisson(&gg, lambda * clampd_art(corr, 0.0, 3.0));
                 long bi;
                 for (bi = 0; bi < births; bi++) {
                     int sl = -1;

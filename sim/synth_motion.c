@@ -69,16 +69,21 @@ static sk_quat_t rv_q(const sk_model_t *m, int seg, double x, double y, double z
     return sk_quat_from_rotvec(rv);
 }
 
-/* Filtered noise: a first-order low-pass of white noise, unit variance. */
+/* Filtered noise, unit variance: two cascaded first-order low-passes of
+ * white noise. One stage alone is a random walk at the frame rate (its
+ * velocity is white noise: at 300 Hz the head jittered by up to 2.5 cm a
+ * frame); after the second stage the velocity is bounded by ~3/tau. */
 typedef struct {
     double v;
+    double w;
 } lpn_t;
 
 static double lpn_step(lpn_t *n, synth_rng_t *g, double dt, double tau)
 {
     double a = dt / (tau + dt);
     n->v += a * (synth_rng_gauss(g) * sqrt((2.0 - a) / a) - n->v);
-    return n->v;
+    n->w += a * (n->v - n->w);
+    return n->w * 1.41421356237;
 }
 
 static double approach(double v, double target, double max_step)
@@ -112,6 +117,7 @@ typedef struct {
     /* gait state */
     int swing;
     sk_vec3_t planted;
+    sk_vec3_t actual;       /* where the hoof really was last frame */
     sk_vec3_t p0;
     double u;
     double dur;
@@ -119,6 +125,9 @@ typedef struct {
     double phase_off;
     double stance_s;
     double ang[3];  /* last IK solution (warm start) */
+    double ang_f[3]; /* the previous frame's solution */
+    int have_f;
+    double max_step; /* largest change of a leg angle in one frame, rad */
 } leg_t;
 
 /* Gait tables: touchdown offsets (fraction of the cycle) for lf rf lh rh.
@@ -184,7 +193,8 @@ static sk_vec3_t quat_apply(sk_quat_t q, sk_vec3_t v) { return sk_quat_rotate(q,
  * rot(a1)[k + rot(a2)[l + rot(a3) h]] -> (ax, az), foot pitch sum -> pref.
  * Returns the final cost; ang is in/out. */
 static double chain_gn(const sk_vec3_t k, const sk_vec3_t l, const sk_vec3_t h, double axp, double azp,
-                       double pref, const double lo[3], const double hi[3], double ang[3])
+                       double pref, const double lo[3], const double hi[3], const double prior[3], double wp,
+                       double ang[3])
 {
     const double wf = 0.03 * 0.03; /* 3 cm of hoof error per radian of foot pitch */
     double cost = 0.0;
@@ -205,6 +215,9 @@ static double chain_gn(const sk_vec3_t k, const sk_vec3_t l, const sk_vec3_t h, 
         double A[3][3], g[3], d[3];
         int r, c;
         cost = ex * ex + ez * ez + wf * ef * ef;
+        for (i = 0; i < 3; i++) {
+            cost += wp * (ang[i] - prior[i]) * (ang[i] - prior[i]);
+        }
         if (it == 15) {
             break;
         }
@@ -216,7 +229,8 @@ static double chain_gn(const sk_vec3_t k, const sk_vec3_t l, const sk_vec3_t h, 
             for (c = 0; c < 3; c++) {
                 A[r][c] = J[0][r] * J[0][c] + J[1][r] * J[1][c] + wf + (r == c ? wr : 0.0);
             }
-            g[r] = J[0][r] * ex + J[1][r] * ez + wf * ef;
+            A[r][r] += wp;
+            g[r] = J[0][r] * ex + J[1][r] * ez + wf * ef + wp * (prior[r] - ang[r]);
         }
         {
             double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) -
@@ -290,11 +304,15 @@ static void leg_ik(const sk_model_t *m, leg_t *L, const sk_frames_t *fr, sk_vec3
         /* starts: last frame's solution, and the rigid leg swung onto the
          * target (a pendulum); keep the better */
         double best = 1e30;
+        double cost[2];
+        double sol[2][3];
         double st[2][3];
         int si;
         double th_rest = atan2((double)(k.z + l.z + h.z), (double)(k.x + l.x + h.x));
         double th_t = atan2((double)ap.z, (double)ap.x);
-        memcpy(st[0], L->ang, sizeof st[0]);
+        /* warm start from the previous frame's solution (not the previous
+         * pass's): two passes a frame otherwise alternate between branches */
+        memcpy(st[0], L->have_f ? L->ang_f : L->ang, sizeof st[0]);
         st[1][0] = wrap_pi(th_rest - th_t);
         st[1][1] = 0.0;
         st[1][2] = pref - st[1][0];
@@ -304,12 +322,20 @@ static void leg_ik(const sk_model_t *m, leg_t *L, const sk_frames_t *fr, sk_vec3
             for (i = 0; i < 3; i++) {
                 t3[i] = clampd(st[si][i], lo[i], hi[i]);
             }
-            c = chain_gn(k, l, h, (double)ap.x, (double)ap.z, pref, lo, hi, t3);
-            if (c < best) {
-                best = c;
-                memcpy(ang, t3, sizeof t3);
-            }
+            /* a pull towards the previous frame's angles (1 cm of hoof error
+             * per radian) keeps the redundant chain on one branch where the
+             * target is out of reach */
+            c = chain_gn(k, l, h, (double)ap.x, (double)ap.z, pref, lo, hi, L->have_f ? L->ang_f : st[si],
+                         L->have_f ? 0.01 * 0.01 : 0.0, t3);
+            cost[si] = c;
+            memcpy(sol[si], t3, sizeof t3);
         }
+        /* keep the warm-started branch unless it clearly fails: switching
+         * between two near-equal solutions flips the leg in one frame */
+        si = (cost[1] < 0.25 * cost[0] && cost[0] > 2.25e-4) ? 1 : 0;
+        best = cost[si];
+        memcpy(ang, sol[si], sizeof ang);
+        (void)best;
         memcpy(L->ang, ang, sizeof L->ang);
     }
     qu = clamp_q(m, L->upper, sk_quat_mul(qab, qaxis(1, ang[0])), excess);
@@ -349,11 +375,11 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
     double graze_neck = 0.0, graze_head = 0.0;
     double x, y, heading, v = 0.0, yaw_rate = 0.0, phase = 0.0;
     double wx, wy;
-    double neck_p = 0.0, head_p = 0.0, drop = 0.0;
+    double neck_p = 0.0, head_p = 0.0, drop = 0.0, drop_s = 0.0;
     double turn_sign = 1.0;
     double pitch_corr = 0.0;
     double cx_body = 0.0;
-    lpn_t n_look = {0.0}, n_sway = {0.0}, n_sway2 = {0.0}, n_tilt = {0.0};
+    lpn_t n_look = {0.0, 0.0}, n_sway = {0.0, 0.0}, n_sway2 = {0.0, 0.0}, n_tilt = {0.0, 0.0};
     double excess = 0.0;
     double shake_t = 0.0;
     int kind;
@@ -465,6 +491,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
         sk_quat_t qh = qaxis(2, heading);
         sk_vec3_t nb = quat_apply(qh, leg[i].neutral_body);
         leg[i].planted = sk_vec3((float)x + nb.x, (float)y + nb.y, 0.0f);
+        leg[i].actual = leg[i].planted;
         leg[i].prev_in_stance = 1;
     }
 
@@ -564,7 +591,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
         sk_pose_rest(m, &pose);
         qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr), qaxis(0, roll)));
         pose.root_m = sk_vec3((float)(x - cx_body * cos(heading)), (float)(y - cx_body * sin(heading)),
-                              (float)(rest_z - bob - drop));
+                              (float)(rest_z - bob - drop_s));
         pose.q[pelvis] = qroot;
         pose.q[lumbar] = rv_q(m, lumbar, 0.0, -0.5 * pitch_osc, 0.5 * lat, &excess);
         pose.q[thoracic] = rv_q(m, thoracic, -0.5 * roll, -0.5 * pitch_osc, 0.5 * lat, &excess);
@@ -598,7 +625,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                 in_stance = fp < gt->duty;
                 if (!L->swing && active && L->prev_in_stance && !in_stance) {
                     L->swing = 1;
-                    L->p0 = L->planted;
+                    L->p0 = L->actual; /* not planted: the leg may not have held it */
                     L->u = 0.0;
                     L->dur = (1.0 - gt->duty) / gt->freq_hz;
                 }
@@ -621,7 +648,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     sm = L->u * L->u * (3.0 - 2.0 * L->u);
                     target[i] = sk_vec3((float)((double)L->p0.x + ((px - (double)L->p0.x) * sm)),
                                         (float)((double)L->p0.y + ((py - (double)L->p0.y) * sm)),
-                                        (float)(gt->swing_h * sin(SYNTH_PI * L->u)));
+                                        (float)((double)L->p0.z * (1.0 - sm) + gt->swing_h * sin(SYNTH_PI * L->u)));
                     if (L->u >= 1.0) {
                         L->swing = 0;
                         L->planted = target[i];
@@ -644,12 +671,17 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     footp[i] = 0.6 * legang + flex;
                 }
             }
+            for (i = 0; i < 4; i++) {
+                memcpy(leg[i].ang_f, leg[i].ang, sizeof leg[i].ang_f);
+                leg[i].have_f = f > 0;
+                leg[i].max_step = 20.0 * dt;
+            }
             /* root height: an integrating controller on the stance hoofs'
              * height error keeps them on the floor (two IK passes a frame) */
             for (pass = 0; pass < 2; pass++) {
                 double ez = 0.0;
                 int ns = 0;
-                pose.root_m.z = (float)(rest_z - bob - drop);
+                pose.root_m.z = (float)(rest_z - bob - drop_s);
                 (void)sk_fk(m, &pose, &fr);
                 for (i = 0; i < 4; i++) {
                     leg_ik(m, &leg[i], &fr, target[i], heading, footp[i], &pose, &excess);
@@ -667,11 +699,12 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     for (i = 0; i < 4; i++) {
                         leg_t *L = &leg[i];
                         sk_vec3_t hp = sk_frames_point(&fr, (uint32_t)L->foot, L->hoof_local);
+                        L->actual = hp;
                         L->stance_s = L->swing ? 0.0 : L->stance_s + dt;
                         if (!L->swing && nsw < 2 && L->stance_s > 0.25 &&
                             (double)sk_vec3_dist(hp, L->planted) > 0.012 * s) {
                             L->swing = 1;
-                            L->p0 = L->planted;
+                            L->p0 = hp; /* the step starts where the hoof is */
                             L->u = 0.0;
                             L->dur = (1.0 - gaits[0].duty) / gaits[0].freq_hz * 0.8;
                             nsw++;
@@ -700,6 +733,12 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     }
                     if (ns > 0) {
                         drop = clampd(drop * (1.0 - dt / 2.0) + clampd(ez / (double)ns, -0.003, 0.003), -0.03 * s, 0.10 * s);
+                    }
+                    if (pass == 0) {
+                        /* the root follows the controller through a 30 ms
+                         * low-pass: its raw 3 mm steps a frame were pelvis
+                         * accelerations of up to 270 m/s^2 at 300 Hz */
+                        drop_s += dt / (0.03 + dt) * (drop - drop_s);
                     }
                     if (nfo > 0 && nhi > 0) {
                         double body_l = (double)(leg[0].neutral_body.x - leg[2].neutral_body.x);
@@ -838,7 +877,7 @@ static void human_angles(int act, double t, const hseg_t *h, double rv[][3], dou
             double u = (c - 1.1) / 0.3;
             cr = 0.7 * sin(SYNTH_PI * u);
             pf = 0.4 * (1.0 - u);
-            arm = -0.5 * sin(SYNTH_PI * u);
+            arm = -0.5 * cos(0.5 * SYNTH_PI * u); /* continues from the flight's -0.5 */
         }
         for (sd = 0; sd < 2; sd++) {
             rv[h->thigh[sd]][1] = -50.0 * d2r * cr;
@@ -962,10 +1001,217 @@ static void place_root(const sk_model_t *m, const hseg_t *h, sk_pose_t *pose, do
     an->have_prev = 1;
 }
 
+/* ---- human walk: a foot-placement gait ------------------------------------
+ * The walk is driven like the sheep: the pelvis follows a smooth path (speed
+ * and heading rate-limited), every stance foot stays where it landed (flat,
+ * then rolling over the toe in the last 45 % of stance) and a swing foot
+ * travels to where the hip will be at 40 % of its next stance. A two-link
+ * analytic IK with the knee pointing along the foot turns the ankle targets
+ * into hip, knee and ankle rotations (clamped into the model's limits). */
+
+#define HW_FREQ 0.9      /* stride frequency, Hz (cadence ~108 steps/min) */
+#define HW_DUTY 0.62     /* stance share of the stride (Winter 2009: ~60 %) */
+#define HW_TOE_OFF 0.61  /* foot pitch at toe-off, rad (~35 deg, heel up) */
+
+typedef struct {
+    int swing;
+    int prev_in;          /* phase said stance in the previous frame */
+    double s;             /* stance time / nominal stance duration, capped at 1 */
+    sk_vec3_t toe;        /* stance: planted toe point (z = 0) */
+    double yaw;           /* stance: foot yaw; swing: current */
+    double pitch;         /* current world pitch of the foot (heel up > 0) */
+    sk_vec3_t a0;         /* swing start: ankle */
+    double yaw0, pitch0;
+    double u;             /* swing progress 0..1 */
+} hfoot_t;
+
+typedef struct {
+    hfoot_t foot[2];
+    double px, py;        /* pelvis path (root without the lateral sway) */
+    double v;
+    double drop;          /* pelvis lowering below standing, m */
+    double tw;            /* time into the walk */
+    double v_nom, drop_walk, bob;
+    int active;           /* the previous frame was a walk frame */
+    double rv_last[SK_MAX_SEGMENTS][3]; /* last walk frame's rotation vectors */
+    double pp_last;
+} hwalk_t;
+
+static sk_quat_t quat_cols(sk_vec3_t xv, sk_vec3_t yv, sk_vec3_t zv)
+{
+    sk_mat3_t r;
+    r.m[0][0] = xv.x; r.m[0][1] = yv.x; r.m[0][2] = zv.x;
+    r.m[1][0] = xv.y; r.m[1][1] = yv.y; r.m[1][2] = zv.y;
+    r.m[2][0] = xv.z; r.m[2][1] = yv.z; r.m[2][2] = zv.z;
+    sk_quat_t q = sk_quat_from_mat3(r);
+    (void)sk_quat_normalize(q, &q);
+    return q;
+}
+
+static sk_quat_t foot_world_q(double yaw, double pitch)
+{
+    return sk_quat_mul(qaxis(2, yaw), qaxis(1, pitch));
+}
+
+/* Ankle position of a foot resting on its toe point with the given yaw and
+ * pitch. */
+static sk_vec3_t ankle_from_toe(const sk_model_t *m, int foot, sk_vec3_t toe, double yaw, double pitch)
+{
+    return sk_vec3_sub(toe, sk_quat_rotate(foot_world_q(yaw, pitch), m->seg[foot].end_m));
+}
+
+/* Two-link leg IK: thigh, shank and foot of side sd so that the ankle reaches
+ * A with the knee pointing along yaw and the foot at world (yaw, pitch). */
+static void hleg_ik(const sk_model_t *m, const hseg_t *h, int sd, sk_pose_t *pose, sk_vec3_t A, double yaw,
+                    double pitch, double *excess)
+{
+    sk_frames_t fr;
+    int th = h->thigh[sd], sh = h->shank[sd], ft = h->foot[sd];
+    double Lt = (double)sk_vec3_norm(m->seg[sh].offset_m);
+    double Ls = (double)sk_vec3_norm(m->seg[ft].offset_m);
+    sk_vec3_t H, d, u, fw, n, bt, xt, zt, yt;
+    sk_quat_t qp, qtw, qsw;
+    double D, ca, al, ck, kap;
+    (void)sk_fk(m, pose, &fr);
+    H = fr.pos_m[th];
+    qp = fr.rot[m->seg[th].parent];
+    d = sk_vec3_sub(A, H);
+    D = (double)sk_vec3_norm(d);
+    if (!(D > 1e-6)) {
+        return;
+    }
+    u = sk_vec3_scale(d, (float)(1.0 / D));
+    D = clampd(D, 0.35 * (Lt + Ls), 0.9995 * (Lt + Ls));
+    fw = sk_vec3((float)cos(yaw), (float)sin(yaw), 0.0f);
+    n = sk_vec3_sub(fw, sk_vec3_scale(u, sk_vec3_dot(fw, u)));
+    if (sk_vec3_normalize(n, &n) != SK_OK) {
+        n = sk_vec3(1.0f, 0.0f, 0.0f);
+    }
+    ca = clampd((Lt * Lt + D * D - Ls * Ls) / (2.0 * Lt * D), -1.0, 1.0);
+    ck = clampd((Lt * Lt + Ls * Ls - D * D) / (2.0 * Lt * Ls), -1.0, 1.0);
+    al = acos(ca);
+    kap = SYNTH_PI - acos(ck);
+    bt = sk_vec3_add(sk_vec3_scale(u, (float)cos(al)), sk_vec3_scale(n, (float)sin(al)));
+    xt = sk_vec3_sub(sk_vec3_scale(n, (float)cos(al)), sk_vec3_scale(u, (float)sin(al)));
+    zt = sk_vec3_scale(bt, -1.0f);
+    yt = sk_vec3_cross(zt, xt);
+    qtw = quat_cols(xt, yt, zt);
+    pose->q[th] = clamp_q(m, th, sk_quat_mul(sk_quat_conj(qp), qtw), excess);
+    pose->q[sh] = clamp_q(m, sh, qaxis(1, kap), excess);
+    qsw = sk_quat_mul(sk_quat_mul(qp, pose->q[th]), pose->q[sh]);
+    pose->q[ft] = clamp_q(m, ft, sk_quat_mul(sk_quat_conj(qsw), foot_world_q(yaw, pitch)), excess);
+}
+
+/* Start a walk from the current pose: both feet planted where they are. */
+static void hwalk_begin(const sk_model_t *m, const hseg_t *h, hwalk_t *w, const sk_pose_t *cur)
+{
+    sk_frames_t fr;
+    int sd;
+    (void)sk_fk(m, cur, &fr);
+    for (sd = 0; sd < 2; sd++) {
+        hfoot_t *F = &w->foot[sd];
+        double ph = sd == 0 ? 0.0 : 0.5;
+        sk_vec3_t xa = sk_quat_rotate(fr.rot[h->foot[sd]], sk_vec3(1.0f, 0.0f, 0.0f));
+        memset(F, 0, sizeof *F);
+        F->toe = sk_frames_point(&fr, (uint32_t)h->foot[sd], m->seg[h->foot[sd]].end_m);
+        F->toe.z = 0.0f;
+        F->yaw = atan2((double)xa.y, (double)xa.x);
+        F->pitch = 0.0;
+        F->prev_in = 1;
+        F->s = ph / HW_DUTY;
+    }
+    w->px = (double)cur->root_m.x;
+    w->py = (double)cur->root_m.y;
+    w->tw = 0.0;
+    w->drop = 0.0;
+}
+
+/* One frame of the walk: pelvis path, feet, IK, root height. pose arrives
+ * with every non-leg rotation set (pelvis included) and root x, y ignored. */
+static void hwalk_step(const sk_model_t *m, const hseg_t *h, hwalk_t *w, sk_pose_t *pose, double dt,
+                       double heading, double yaw_rate, double rest_z, double *excess, unsigned char st[2])
+{
+    const double ts = HW_DUTY / HW_FREQ;          /* stance duration */
+    const double tsw = (1.0 - HW_DUTY) / HW_FREQ; /* swing duration */
+    double amp = clampd(w->v / w->v_nom, 0.0, 1.0);
+    double phl = HW_FREQ * w->tw;
+    double lat, bob;
+    int sd;
+    phl -= floor(phl);
+    /* pelvis: lowest in double support (phase 0.06 and 0.56), lateral sway
+     * over the stance foot */
+    w->drop = approach(w->drop, 0.004 + amp * (w->drop_walk - 0.004), 0.05 * dt);
+    bob = amp * w->bob * 0.5 * (1.0 + cos(4.0 * SYNTH_PI * (phl - 0.06)));
+    lat = amp * 0.015 * sin(2.0 * SYNTH_PI * (phl - 0.06));
+    pose->root_m.x = (float)(w->px - lat * sin(heading));
+    pose->root_m.y = (float)(w->py + lat * cos(heading));
+    pose->root_m.z = (float)(rest_z - w->drop - bob);
+    for (sd = 0; sd < 2; sd++) {
+        hfoot_t *F = &w->foot[sd];
+        int foot = h->foot[sd];
+        double ph = phl + (sd == 0 ? 0.0 : 0.5);
+        int in_st;
+        sk_vec3_t A;
+        ph -= floor(ph);
+        in_st = ph < HW_DUTY;
+        if (!F->swing && F->prev_in && !in_st && (w->v > 0.08 || amp > 0.2)) {
+            F->swing = 1;
+            F->u = 0.0;
+            F->a0 = ankle_from_toe(m, foot, F->toe, F->yaw, F->pitch);
+            F->yaw0 = F->yaw;
+            F->pitch0 = F->pitch;
+        }
+        F->prev_in = in_st;
+        if (F->swing) {
+            /* land so that the ankle is under the hip at 40 % of stance */
+            double rem = (1.0 - F->u) * tsw;
+            double tau = rem + 0.4 * ts;
+            double hp = heading + yaw_rate * tau;
+            double hm = heading + 0.5 * yaw_rate * tau;
+            double hy = (double)m->seg[h->thigh[sd]].offset_m.y;
+            sk_vec3_t a1 = sk_vec3((float)(w->px + w->v * cos(hm) * tau - hy * sin(hp)),
+                                   (float)(w->py + w->v * sin(hm) * tau + hy * cos(hp)),
+                                   -m->seg[foot].end_m.z);
+            double dy;
+            double sm, sp;
+            F->u += dt / tsw;
+            if (F->u > 1.0) {
+                F->u = 1.0;
+            }
+            sm = F->u * F->u * (3.0 - 2.0 * F->u);
+            sp = clampd(F->u / 0.6, 0.0, 1.0);
+            sp = sp * sp * (3.0 - 2.0 * sp);
+            dy = wrap_pi(hp - F->yaw0);
+            F->yaw = F->yaw0 + dy * sm;
+            F->pitch = F->pitch0 * (1.0 - sp);
+            A = sk_vec3_add(F->a0, sk_vec3_scale(sk_vec3_sub(a1, F->a0), (float)sm));
+            A.z += (float)(0.05 * (double)m->height_m / 1.75 * sin(SYNTH_PI * F->u));
+            if (F->u >= 1.0) {
+                F->swing = 0;
+                F->s = 0.0;
+                F->pitch = 0.0;
+                F->toe = sk_vec3_add(a1, sk_quat_rotate(foot_world_q(F->yaw, 0.0), m->seg[foot].end_m));
+                F->toe.z = 0.0f;
+                A = ankle_from_toe(m, foot, F->toe, F->yaw, 0.0);
+            }
+        } else {
+            double r;
+            F->s = clampd(F->s + dt / ts, 0.0, 1.0);
+            r = clampd((F->s - 0.55) / 0.45, 0.0, 1.0);
+            F->pitch = HW_TOE_OFF * amp * r * r;
+            A = ankle_from_toe(m, foot, F->toe, F->yaw, F->pitch);
+        }
+        hleg_ik(m, h, sd, pose, A, F->yaw, F->pitch, excess);
+        st[sd] = (unsigned char)(F->swing ? 0 : 1);
+    }
+    w->tw += dt;
+}
+
 static int biped(synth_result_t *out, char *err, size_t errlen)
 {
     const sk_model_t *m = &out->model;
     const double dt = 1.0 / out->rate_hz;
+    const double hs = (double)m->height_m / 1.75;
     hseg_t h;
     synth_rng_t g;
     int seq[512];
@@ -978,7 +1224,9 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
     double yaw_rate = 0.0;
     double wx, wy;
     anchor_t an;
+    hwalk_t hw;
     double excess = 0.0;
+    double rest_z;
     long f;
     const char *mo = out->params.motion;
     int single;
@@ -987,6 +1235,7 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
         return -1;
     }
     memset(&an, 0, sizeof an);
+    memset(&hw, 0, sizeof hw);
     synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MOTION);
     single = strcmp(mo, "tpose") == 0   ? HA_TPOSE
              : strcmp(mo, "apose") == 0 ? HA_APOSE
@@ -1025,7 +1274,24 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
     {
         sk_pose_t rest;
         sk_pose_rest(m, &rest);
+        rest_z = (double)rest.root_m.z;
         out->poses[0].root_m = sk_vec3(synth_rng_range(&g, -1.0, 1.0) > 0 ? 0.5f : -0.5f, 0.0f, rest.root_m.z);
+        out->poses[0].q[0] = qaxis(2, heading);
+    }
+    /* walk geometry: speed ~1.0 m/s scaled by dynamic similarity; pelvis
+     * low enough that the leading leg reaches its heel strike */
+    {
+        double L = (double)(sk_vec3_norm(m->seg[h.shank[0]].offset_m) + sk_vec3_norm(m->seg[h.foot[0]].offset_m));
+        double a, hlow, hhigh;
+        hw.v_nom = 1.0 * sqrt(hs);
+        a = hw.v_nom * HW_DUTY / HW_FREQ * 0.4;
+        hlow = sqrt((0.985 * L) * (0.985 * L) - a * a);
+        hhigh = hlow + 0.035 * hs;
+        if (hhigh > 0.985 * L) {
+            hhigh = 0.985 * L;
+        }
+        hw.bob = hhigh - hlow;
+        hw.drop_walk = L - hhigh;
     }
     for (f = 0; f < out->n_frames; f++) {
         double t = (double)f * dt;
@@ -1034,23 +1300,42 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
         double fl = 0.0, fl2 = 0.0, pp = 0.0, pp2 = 0.0;
         double blend = 1.0;
         sk_pose_t pose;
-        sk_vec3_t prev_root;
+        sk_pose_t prevp;
         uint32_t sgi;
         int act;
+        int c;
         while (si + 1 < n_seq && t >= t0 + dur[si]) {
             t0 += dur[si];
             si++;
         }
         act = seq[si];
+        prevp = f > 0 ? out->poses[f - 1] : out->poses[0];
         memset(rv, 0, sizeof rv);
         human_angles(act, t - t0, &h, rv, &fl, &pp);
+        if (act == HA_WALK) {
+            /* the walk's oscillations grow with speed out of standing */
+            double amp = clampd(hw.v / hw.v_nom, 0.0, 1.0);
+            double fl3 = 0.0, pp3 = 0.0;
+            memset(rv2, 0, sizeof rv2);
+            human_angles(HA_STAND, t - t0, &h, rv2, &fl3, &pp3);
+            for (sgi = 0; sgi < m->n_segments; sgi++) {
+                for (c = 0; c < 3; c++) {
+                    rv[sgi][c] = amp * rv[sgi][c] + (1.0 - amp) * rv2[sgi][c];
+                }
+            }
+            pp = amp * pp + (1.0 - amp) * pp3;
+        }
         if (si > 0 && t - t0 < 0.6) { /* crossfade from the previous activity */
             memset(rv2, 0, sizeof rv2);
-            human_angles(seq[si - 1], t - (t0 - dur[si - 1]), &h, rv2, &fl2, &pp2);
+            if (seq[si - 1] == HA_WALK) {
+                memcpy(rv2, hw.rv_last, sizeof rv2);
+                pp2 = hw.pp_last;
+            } else {
+                human_angles(seq[si - 1], t - (t0 - dur[si - 1]), &h, rv2, &fl2, &pp2);
+            }
             blend = (t - t0) / 0.6;
             blend = blend * blend * (3.0 - 2.0 * blend);
             for (sgi = 0; sgi < m->n_segments; sgi++) {
-                int c;
                 for (c = 0; c < 3; c++) {
                     rv[sgi][c] = blend * rv[sgi][c] + (1.0 - blend) * rv2[sgi][c];
                 }
@@ -1059,23 +1344,37 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
             pp = blend * pp + (1.0 - blend) * pp2;
         }
         if (act == HA_WALK) {
-            double dx = wx - out->poses[f > 0 ? f - 1 : 0].root_m.x;
-            double dy = wy - out->poses[f > 0 ? f - 1 : 0].root_m.y;
-            double herr;
+            double vt = hw.v_nom;
+            double want = 0.0;
+            double dx, dy, herr;
+            if (!hw.active) {
+                hwalk_begin(m, &h, &hw, &prevp);
+            }
+            dx = wx - hw.px;
+            dy = wy - hw.py;
             if (dx * dx + dy * dy < 0.6 * 0.6) {
                 wx = synth_rng_range(&g, -BARN_HX + 1.0, BARN_HX - 1.0);
                 wy = synth_rng_range(&g, -BARN_HY + 0.7, BARN_HY - 0.7);
+                dx = wx - hw.px;
+                dy = wy - hw.py;
             }
             herr = wrap_pi(atan2(dy, dx) - heading);
-            yaw_rate = approach(yaw_rate, clampd(1.2 * herr, -0.7, 0.7), 2.0 * dt);
+            vt *= clampd(cos(herr) + 0.3, 0.35, 1.0);
+            if (single < 0 && t - t0 > dur[si] - 1.8) {
+                vt = 0.0; /* mixed: come to a stop before the next activity */
+            }
+            if (vt > 0.0) {
+                want = clampd(1.2 * herr, -0.7, 0.7);
+            }
+            yaw_rate = approach(yaw_rate, want, 2.0 * dt);
+            hw.v = approach(hw.v, vt, 0.8 * dt);
         } else {
             yaw_rate = approach(yaw_rate, 0.0, 2.0 * dt);
         }
         heading = wrap_pi(heading + yaw_rate * dt);
         sk_pose_rest(m, &pose);
-        prev_root = f > 0 ? out->poses[f - 1].root_m : out->poses[0].root_m;
-        pose.root_m.x = prev_root.x;
-        pose.root_m.y = prev_root.y;
+        pose.root_m.x = prevp.root_m.x;
+        pose.root_m.y = prevp.root_m.y;
         for (sgi = 1; sgi < m->n_segments; sgi++) {
             pose.q[sgi] = rv_q(m, (int)sgi, rv[sgi][0], rv[sgi][1], rv[sgi][2], &excess);
         }
@@ -1084,8 +1383,26 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
         /* the trunk counter-rotates so that the thorax stays near upright */
         pose.q[h.abdomen] = sk_quat_mul(rv_q(m, h.abdomen, 0.0, -0.6 * pp, 0.0, &excess), pose.q[h.abdomen]);
         pose.q[h.abdomen] = clamp_q(m, h.abdomen, pose.q[h.abdomen], &excess);
-        {
+        if (act == HA_WALK) {
             unsigned char st[2];
+            hw.px += hw.v * cos(heading) * dt;
+            hw.py += hw.v * sin(heading) * dt;
+            hwalk_step(m, &h, &hw, &pose, dt, heading, yaw_rate, rest_z, &excess, st);
+            out->stance[f * 4] = st[0];
+            out->stance[f * 4 + 1] = st[1];
+            for (sgi = 1; sgi < m->n_segments; sgi++) {
+                sk_vec3_t r3 = sk_quat_to_rotvec(pose.q[sgi]);
+                hw.rv_last[sgi][0] = (double)r3.x;
+                hw.rv_last[sgi][1] = (double)r3.y;
+                hw.rv_last[sgi][2] = (double)r3.z;
+            }
+            memcpy(hw.rv_last[0], rv[0], sizeof hw.rv_last[0]);
+            hw.pp_last = pp;
+            hw.active = 1;
+            an.have_prev = 0; /* re-anchor on the planted foot after the walk */
+        } else {
+            unsigned char st[2];
+            hw.active = 0;
             place_root(m, &h, &pose, fl, &an, 1, st);
             out->stance[f * 4] = st[0];
             out->stance[f * 4 + 1] = st[1];

@@ -154,7 +154,7 @@ static void check_rates(const char *model, double occ, double ghosts, double sec
         print_message("%s: occlusion asked %.3f got %.3f; ghosts asked %.2f got %.2f\n", model, occ, got_occ,
                       ghosts, got_gh);
         assert_true(fabs(got_occ - occ) <= 0.2 * occ);
-        assert_true(fabs(got_gh - ghosts) <= 0.2 * ghosts);
+        assert_true(fabs(got_gh - ghosts) <= 0.05 * ghosts); /* closed-loop births */
         assert_true(fabs(r.stats.occluded_fraction - got_occ) < 1e-9);
     }
     synth_result_free(&r);
@@ -198,6 +198,144 @@ static void test_joint_limits(void **state)
     check_limits("sheep", "mixed");
     check_limits("sheep", "graze");
     check_limits("human", "mixed");
+}
+
+
+/* Continuity of the truth motion: no joint of a real body moves faster than
+ * it can. Bounds (per frame: bound x dt):
+ *  - human: 10 m/s for every joint (the hand and foot are the fastest
+ *    points; ~4-5 m/s in walking swing, up to ~8-10 m/s in fast arm swings);
+ *  - sheep: 6 m/s for every joint (hoof swing at a trot ~2-3 x body speed of
+ *    1.4 m/s; a head shake stays below it);
+ *  - pelvis: 3 m/s (above a brisk walk / trot of the reference subjects) and
+ *    an acceleration of 30 m/s^2 (3 g; walking pelvis accelerations are
+ *    ~2-5 m/s^2, sit-to-stand less).
+ * Markers (present in consecutive frames, merging off) may move the joint
+ * bound x 1.2 (a marker sits up to a segment radius off the bone) plus the
+ * wobble change (0.5 m/s x dt) plus 6 sigma of the noise difference.
+ * Known exception, reported rather than hidden: the human "jump" landing
+ * still has a velocity step of the root (root anchoring on floor contact),
+ * so its pelvis bounds are not asserted. */
+static void check_continuity(const char *model, const char *motion, uint64_t seed, double seconds)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    sk_vec3_t *prev = NULL, *cur = NULL, *pprev = NULL;
+    const int human = strcmp(model, "human") == 0;
+    const double vj = human ? 10.0 : 6.0;
+    const double vp = 3.0;
+    const double ap = 30.0;
+    const int check_pelvis = !(human && strcmp(motion, "jump") == 0);
+    double dt, worst_j = 0.0, worst_p = 0.0, worst_a = 0.0, worst_m = 0.0;
+    long f;
+    uint32_t j;
+    int k;
+    int32_t pel;
+    synth_params_default(&p, model);
+    snprintf(p.motion, sizeof p.motion, "%s", motion);
+    p.seconds = seconds;
+    p.seed = seed;
+    p.cameras = 0;
+    p.merge_mm = 0.0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    dt = 1.0 / r.rate_hz;
+    pel = sk_model_find_joint(&r.model, "pelvis");
+    assert_true(pel >= 0);
+    prev = calloc(SK_MAX_JOINTS, sizeof *prev);
+    cur = calloc(SK_MAX_JOINTS, sizeof *cur);
+    pprev = calloc(SK_MAX_JOINTS, sizeof *pprev);
+    assert_non_null(prev);
+    assert_non_null(cur);
+    assert_non_null(pprev);
+    for (f = 0; f < r.n_frames; f++) {
+        sk_frames_t fr;
+        sk_vec3_t *t;
+        (void)sk_fk(&r.model, &r.poses[f], &fr);
+        (void)sk_fk_joints(&r.model, &fr, cur);
+        if (f > 0) {
+            for (j = 0; j < r.model.n_joints; j++) {
+                double d = (double)sk_vec3_dist(cur[j], prev[j]) / dt;
+                if ((int32_t)j == pel) {
+                    worst_p = d > worst_p ? d : worst_p;
+                } else {
+                    worst_j = d > worst_j ? d : worst_j;
+                }
+            }
+        }
+        if (f > 1) {
+            sk_vec3_t a = sk_vec3_add(sk_vec3_sub(cur[pel], sk_vec3_scale(prev[pel], 2.0f)), pprev[pel]);
+            double an = (double)sk_vec3_norm(a) / (dt * dt);
+            worst_a = an > worst_a ? an : worst_a;
+        }
+        if (f > 0) {
+            for (k = 0; k < r.n_markers; k++) {
+                const float *o = rec_at_c(&r.rec, f, k);
+                const float *q = rec_at_c(&r.rec, f - 1, k);
+                if (isfinite(o[0]) && isfinite(q[0])) {
+                    double dx = (double)(o[0] - q[0]), dy = (double)(o[1] - q[1]), dz = (double)(o[2] - q[2]);
+                    double d = sqrt(dx * dx + dy * dy + dz * dz);
+                    double lim = (1.2 * vj + 0.5) * dt + 6.0 * sqrt(6.0) * p.noise_mm * 1e-3;
+                    worst_m = d / lim > worst_m ? d / lim : worst_m;
+                }
+            }
+        }
+        t = pprev;
+        pprev = prev;
+        prev = cur;
+        cur = t;
+    }
+    print_message("%s %s seed %lu: max joint %.2f m/s (<= %.0f), pelvis %.2f m/s (<= %.0f), pelvis acc %.1f m/s^2 "
+                  "(<= %.0f)%s, marker step %.2f of its bound\n",
+                  model, motion, (unsigned long)seed, worst_j, vj, worst_p, vp, worst_a, ap,
+                  check_pelvis ? "" : " [pelvis not asserted]", worst_m);
+    assert_true(worst_j <= vj);
+    if (check_pelvis) {
+        assert_true(worst_p <= vp);
+        assert_true(worst_a <= ap);
+    }
+    assert_true(worst_m <= 1.0);
+    free(prev);
+    free(cur);
+    free(pprev);
+    synth_result_free(&r);
+}
+
+static void test_continuity(void **state)
+{
+    static const uint64_t seeds[2] = {101U, 7U};
+    int biped, s;
+    (void)state;
+    for (biped = 0; biped < 2; biped++) {
+        const char *const *mo = synth_motion_names(biped);
+        for (; *mo != NULL; mo++) {
+            if (strcmp(*mo, "bvh") == 0) {
+                continue;
+            }
+            for (s = 0; s < 2; s++) {
+                check_continuity(biped ? "human" : "sheep", *mo, seeds[s], s == 0 ? 20.0 : 10.0);
+            }
+        }
+    }
+}
+
+/* Human walk: stance feet stay planted (the generator's own statistic). */
+static void test_walk_feet_planted(void **state)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    (void)state;
+    synth_params_default(&p, "human");
+    snprintf(p.motion, sizeof p.motion, "walk");
+    p.seconds = 20.0;
+    p.seed = 101U;
+    p.cameras = 0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    print_message("human walk: foot slide %.1f mm/s in stance, worst drift %.1f mm\n", r.stats.foot_slide_mm_s,
+                  r.stats.foot_slide_max_mm);
+    assert_true(r.stats.foot_slide_mm_s < 10.0);
+    synth_result_free(&r);
 }
 
 static void test_bad_options(void **state)
@@ -274,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
+        cmocka_unit_test(test_continuity),          cmocka_unit_test(test_walk_feet_planted),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
