@@ -1,0 +1,402 @@
+/*
+ * test_label.c - the labeling stages of sk_label.c in isolation, driven
+ * through the fields of sk_tracker_t they read and write: stage 1 (gated
+ * optimal assignment to velocity-predicted positions of markers seen in the
+ * previous frame), stage 2 (gated assignment of the leftovers to where the
+ * current skeleton puts the other markers) and the new-marker candidates
+ * (a ghost persisting on the body for new_marker_s becomes a marker).
+ *
+ * Distances are chosen a few mm clear of every gate, so no float tolerance
+ * decides an outcome.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "skeltrack/sk_tracker.h"
+#include "../../core/src/sk_internal.h"
+
+static sk_tracker_t T;
+
+/* a tracker on the human model at rest (frames valid), no markers */
+static void fresh(void)
+{
+    sk_params_t p;
+    uint32_t k;
+    sk_params_default(&p);
+    p.init_method = SK_INIT_EXTERNAL;
+    assert_int_equal(sk_tracker_init(&T, &p, sk_model_human()), SK_OK);
+    T.dt_s = 0.01f;
+    T.n_markers = 0;
+    T.n_valid = 0;
+    for (k = 0; k < SK_MAX_MARKERS; k++) T.marker_obs[k] = -1;
+}
+
+static void add_marker(sk_vec3_t pos, sk_vec3_t vel_mps, uint8_t seen_last)
+{
+    sk_marker_t *mk = &T.marker[T.n_markers];
+    memset(mk, 0, sizeof *mk);
+    mk->active = 1U;
+    mk->seen_last = seen_last;
+    mk->pos_m = pos;
+    mk->vel_mps = vel_mps;
+    T.marker_obs[T.n_markers] = -1;
+    T.n_markers++;
+}
+
+static void add_obs(sk_vec3_t z)
+{
+    T.obs[T.n_valid] = z;
+    T.obs_state[T.n_valid] = SK_OBS_VALID;
+    T.obs_label[T.n_valid] = SK_LABEL_NONE;
+    T.n_valid++;
+}
+
+static sk_vec3_t zero(void)
+{
+    return sk_vec3(0.0f, 0.0f, 0.0f);
+}
+
+static void test_pred_gate(void **state)
+{
+    sk_vec3_t c = sk_vec3(0.3f, -0.2f, 1.1f);
+    (void)state;
+    /* inside the gate (27 mm < 30 mm): labeled, both directions of the link set */
+    fresh();
+    assert_true(T.params.gate_pred_m == 0.03f); /* the documented default the distances are chosen for */
+    add_marker(c, zero(), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(0.0f, 0.027f, 0.0f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* beyond the gate (33 mm): not labeled, even though it is the only choice */
+    fresh();
+    add_marker(c, zero(), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(0.0f, 0.0f, -0.033f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    assert_int_equal(T.marker_obs[0], -1);
+    /* the gate is the parameter: widened to 4 cm, the same point is labeled */
+    fresh();
+    T.params.gate_pred_m = 0.04f;
+    add_marker(c, zero(), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(0.0f, 0.0f, -0.033f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], 0);
+    /* the gate is around the velocity prediction, not the last position:
+     * 1 m/s for 10 ms is 1 cm; the point 3.5 cm from the last position is 2.5 cm
+     * from the prediction (speed term of the gate off here, tested below) */
+    fresh();
+    T.params.gate_speed_k = 0.0f;
+    add_marker(c, sk_vec3(1.0f, 0.0f, 0.0f), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(0.035f, 0.0f, 0.0f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], 0);
+    /* ... and the other way: 2.5 cm behind the last position is 3.5 cm from the prediction */
+    fresh();
+    T.params.gate_speed_k = 0.0f;
+    add_marker(c, sk_vec3(1.0f, 0.0f, 0.0f), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(-0.025f, 0.0f, 0.0f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+}
+
+/* the stage-1 gate grows with the predicted step: gate_pred_m + gate_speed_k |v dt| */
+static void test_pred_gate_speed(void **state)
+{
+    sk_vec3_t c = sk_vec3(0.3f, -0.2f, 1.1f);
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        /* 2 m/s: a 2 cm step; with k = 0.5 the gate is 3 + 1 = 4 cm, so a point
+         * 3.7 cm off the prediction is labeled, with k = 0 (3 cm) it is not */
+        fresh();
+        T.params.gate_pred_m = 0.03f;
+        T.params.gate_speed_k = (k == 0) ? 0.5f : 0.0f;
+        add_marker(c, sk_vec3(0.0f, 2.0f, 0.0f), 1U);
+        add_obs(sk_vec3_add(c, sk_vec3(0.037f, 0.02f, 0.0f)));
+        sk_label_stage_pred(&T);
+        assert_int_equal(T.obs_label[0], (k == 0) ? 0 : SK_LABEL_NONE);
+    }
+    /* a still marker keeps the plain gate even with k = 0.5 */
+    fresh();
+    T.params.gate_pred_m = 0.03f;
+    T.params.gate_speed_k = 0.5f;
+    add_marker(c, zero(), 1U);
+    add_obs(sk_vec3_add(c, sk_vec3(0.0f, 0.0f, 0.033f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+}
+
+static void test_pred_only_seen_active(void **state)
+{
+    sk_vec3_t c = sk_vec3(0.0f, 0.0f, 1.0f);
+    (void)state;
+    fresh();
+    add_marker(c, zero(), 0U);                                  /* not seen last frame */
+    add_marker(sk_vec3_add(c, sk_vec3(0.2f, 0.0f, 0.0f)), zero(), 1U);
+    T.marker[1].active = 0U;                                    /* inactive */
+    add_marker(sk_vec3_add(c, sk_vec3(0.4f, 0.0f, 0.0f)), zero(), 1U);
+    add_obs(c);
+    add_obs(sk_vec3_add(c, sk_vec3(0.2f, 0.0f, 0.0f)));
+    add_obs(sk_vec3_add(c, sk_vec3(0.4f, 0.0f, 0.0f)));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    assert_int_equal(T.obs_label[1], SK_LABEL_NONE);
+    assert_int_equal(T.obs_label[2], 2);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.marker_obs[1], -1);
+    assert_int_equal(T.marker_obs[2], 2);
+    /* invalid, duplicate and already labeled observations are never reassigned */
+    fresh();
+    add_marker(c, zero(), 1U);
+    add_marker(sk_vec3_add(c, sk_vec3(0.1f, 0.0f, 0.0f)), zero(), 1U);
+    add_marker(sk_vec3_add(c, sk_vec3(0.2f, 0.0f, 0.0f)), zero(), 1U);
+    add_obs(c);
+    T.obs_state[0] = SK_OBS_INVALID;
+    T.obs_label[0] = SK_LABEL_INVALID;
+    add_obs(sk_vec3_add(c, sk_vec3(0.1f, 0.0f, 0.0f)));
+    T.obs_state[1] = SK_OBS_DUPLICATE;
+    T.obs_label[1] = SK_LABEL_DUPLICATE;
+    add_obs(sk_vec3_add(c, sk_vec3(0.2f, 0.0f, 0.0f)));
+    T.obs_label[2] = 7; /* labeled by an earlier stage */
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], SK_LABEL_INVALID);
+    assert_int_equal(T.obs_label[1], SK_LABEL_DUPLICATE);
+    assert_int_equal(T.obs_label[2], 7);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.marker_obs[1], -1);
+    assert_int_equal(T.marker_obs[2], -1);
+}
+
+/*
+ * Two markers 11 mm apart whose velocities cross their predictions: A was at
+ * x = 11 mm moving to 0, B at 0 moving to 11 mm. Observations at -9 mm and
+ * +5 mm. Squared costs (mm^2): A-lo 81, A-hi 25, B-lo 400, B-hi 36.
+ *   greedy by row (A first) or by smallest cost: A-hi, B-lo = 425
+ *   optimal:                                    A-lo, B-hi = 117
+ *   by last position instead of prediction:     A-hi, B-lo
+ * Only the optimal assignment on predicted positions gives A-lo, B-hi.
+ */
+static void test_pred_optimal_not_greedy(void **state)
+{
+    sk_vec3_t c = sk_vec3(-0.4f, 0.8f, 0.9f);
+    int order;
+    (void)state;
+    for (order = 0; order < 2; order++) {
+        uint32_t lo, hi;
+        fresh();
+        add_marker(sk_vec3_add(c, sk_vec3(0.011f, 0.0f, 0.0f)), sk_vec3(-1.1f, 0.0f, 0.0f), 1U); /* A */
+        add_marker(c, sk_vec3(1.1f, 0.0f, 0.0f), 1U);                                         /* B */
+        if (order == 0) {
+            add_obs(sk_vec3_add(c, sk_vec3(-0.009f, 0.0f, 0.0f)));
+            add_obs(sk_vec3_add(c, sk_vec3(0.005f, 0.0f, 0.0f)));
+            lo = 0;
+            hi = 1;
+        } else {
+            add_obs(sk_vec3_add(c, sk_vec3(0.005f, 0.0f, 0.0f)));
+            add_obs(sk_vec3_add(c, sk_vec3(-0.009f, 0.0f, 0.0f)));
+            lo = 1;
+            hi = 0;
+        }
+        sk_label_stage_pred(&T);
+        assert_int_equal(T.obs_label[lo], 0);
+        assert_int_equal(T.obs_label[hi], 1);
+        assert_int_equal(T.marker_obs[0], (int16_t)lo);
+        assert_int_equal(T.marker_obs[1], (int16_t)hi);
+    }
+}
+
+/* more markers than points and more points than markers: each point its nearest */
+static void test_pred_unbalanced(void **state)
+{
+    uint32_t k;
+    (void)state;
+    fresh();
+    for (k = 0; k < 5; k++) add_marker(sk_vec3(0.1f * (float)k, 0.0f, 1.0f), zero(), 1U);
+    add_obs(sk_vec3(0.402f, 0.0f, 1.0f));
+    add_obs(sk_vec3(0.099f, 0.003f, 1.0f));
+    add_obs(sk_vec3(0.2f, 0.0f, 1.004f));
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.obs_label[0], 4);
+    assert_int_equal(T.obs_label[1], 1);
+    assert_int_equal(T.obs_label[2], 2);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.marker_obs[3], -1);
+    fresh();
+    add_marker(sk_vec3(0.0f, 0.0f, 1.0f), zero(), 1U);
+    add_marker(sk_vec3(0.5f, 0.0f, 1.0f), zero(), 1U);
+    for (k = 0; k < 20; k++) add_obs(sk_vec3(-1.0f + 0.1f * (float)k, 0.3f, 1.0f)); /* 30 cm off: ghosts */
+    add_obs(sk_vec3(0.5f, 0.001f, 1.0f));
+    add_obs(sk_vec3(0.0f, -0.002f, 1.0f));
+    sk_label_stage_pred(&T);
+    for (k = 0; k < 20; k++) assert_int_equal(T.obs_label[k], SK_LABEL_NONE);
+    assert_int_equal(T.obs_label[20], 1);
+    assert_int_equal(T.obs_label[21], 0);
+}
+
+/* stage 2: markers not labeled yet, against the skeleton's prediction */
+static void test_stage_skeleton(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_forearm");
+    sk_vec3_t off = sk_vec3(0.035f, 0.0f, -0.1f);
+    sk_vec3_t pw;
+    (void)state;
+    fresh();
+    T.params.gate_skel_m = 0.04f;
+    T.params.gate_skel_wide_m = 0.04f;
+    pw = sk_frames_point(&T.frames, (uint32_t)s, off);
+    /* marker 0: on the forearm, not seen last frame (far from where it was) */
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    /* marker 1: same prediction but already labeled this frame -> not a row */
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[1].segment = (uint8_t)s;
+    T.marker[1].off_m = sk_vec3(0.035f, 0.0f, -0.2f);
+    T.marker_obs[1] = 2;
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.036f, 0.0f))); /* 36 mm < gate_skel 40 mm */
+    add_obs(sk_vec3_add(sk_frames_point(&T.frames, (uint32_t)s, T.marker[1].off_m), sk_vec3(0.0f, 0.0f, 0.001f)));
+    add_obs(sk_vec3(9.0f, 9.0f, 9.0f));
+    T.obs_label[2] = 1;
+    assert_int_equal(sk_label_stage_skeleton(&T), 1);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.obs_label[1], SK_LABEL_NONE); /* marker 1 was not a row */
+    assert_int_equal(T.marker_obs[1], 2);
+    /* beyond gate_skel_m (44 mm > 40 mm): nothing, when the segment has
+     * another labeled marker (its prediction is good, the narrow gate applies) */
+    fresh();
+    T.params.gate_skel_m = 0.04f;
+    T.params.gate_skel_wide_m = 0.08f;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[1].segment = (uint8_t)s;
+    T.marker_obs[1] = 1;
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.044f, 0.0f)));
+    add_obs(sk_vec3(9.0f, 9.0f, 9.0f));
+    T.obs_label[1] = 1;
+    assert_int_equal(sk_label_stage_skeleton(&T), 0);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    /* the same point when no marker of the segment is labeled: the wide gate (8 cm) */
+    fresh();
+    T.params.gate_skel_m = 0.04f;
+    T.params.gate_skel_wide_m = 0.08f;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.044f, 0.0f)));
+    assert_int_equal(sk_label_stage_skeleton(&T), 1);
+    assert_int_equal(T.obs_label[0], 0);
+    /* and beyond the wide gate (85 mm): nothing */
+    fresh();
+    T.params.gate_skel_m = 0.04f;
+    T.params.gate_skel_wide_m = 0.08f;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.0f, 0.085f)));
+    assert_int_equal(sk_label_stage_skeleton(&T), 0);
+    /* inactive markers are not predicted */
+    fresh();
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    T.marker[0].active = 0U;
+    add_obs(pw);
+    assert_int_equal(sk_label_stage_skeleton(&T), 0);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+}
+
+/* one candidate frame: the points given, all unlabeled */
+static void cand_frame(const sk_vec3_t *z, uint32_t n, int64_t t_us)
+{
+    uint32_t k;
+    T.n_valid = 0;
+    for (k = 0; k < SK_MAX_MARKERS; k++) T.marker_obs[k] = -1;
+    for (k = 0; k < n; k++) add_obs(z[k]);
+    sk_label_candidates(&T, t_us);
+}
+
+static void test_candidates(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t th = sk_model_find_segment(m, "thorax");
+    sk_vec3_t on_body;
+    sk_vec3_t z[3];
+    int64_t t_us = 1000000;
+    uint32_t i, born = 0;
+    (void)state;
+    fresh();
+    on_body = sk_frames_point(&T.frames, (uint32_t)th, sk_vec3(m->seg[th].radius_m, 0.0f, 0.15f));
+    /* z[0]: on the thorax skin, steady; z[1]: 1 m from the body; z[2]: on the
+     * thorax but jumping 3 cm back and forth every frame (1.5 cm RMS spread
+     * from its mean, > the 1 cm allowed; each jump within the 3 cm match gate) */
+    for (i = 0; i < 100; i++, t_us += 10000) {
+        float jig = (i & 1U) ? 0.014f : -0.014f;
+        z[0] = on_body;
+        z[1] = sk_vec3(on_body.x + 1.0f, on_body.y, on_body.z);
+        z[2] = sk_frames_point(&T.frames, (uint32_t)th, sk_vec3(-m->seg[th].radius_m, jig, 0.15f));
+        cand_frame(z, 3, t_us);
+        if (T.obs_label[0] >= 0 && born == 0) born = i;
+        assert_true(T.obs_label[1] == SK_LABEL_NONE);
+        assert_true(T.obs_label[2] == SK_LABEL_NONE);
+    }
+    /* z[0] became marker 0 on the frame it was new_marker_s old (0.5 s = frame 50) */
+    assert_int_equal(T.n_markers, 1);
+    assert_int_equal(born, 50);
+    assert_int_equal(T.count.new_markers, 1);
+    assert_int_equal(T.marker[0].active, 1);
+    assert_int_equal(T.marker[0].segment, (uint8_t)th);
+    /* its offset is where it sits in the thorax frame (1e-5 m: float rounding only) */
+    assert_float_equal(T.marker[0].off_m.x, m->seg[th].radius_m, 1e-5f);
+    assert_float_equal(T.marker[0].off_m.y, 0.0f, 1e-5f);
+    assert_float_equal(T.marker[0].off_m.z, 0.15f, 1e-5f);
+    /* a candidate missing one frame starts over */
+    fresh();
+    t_us = 1000000;
+    for (i = 0; i < 100; i++, t_us += 10000) {
+        z[0] = on_body;
+        cand_frame(z, (i == 40U) ? 0U : 1U, t_us);
+    }
+    /* restart at frame 41, becomes a marker at 41 + 50 */
+    assert_int_equal(T.n_markers, 1);
+    fresh();
+    t_us = 1000000;
+    for (i = 0; i < 90; i++, t_us += 10000) {
+        z[0] = on_body;
+        cand_frame(z, (i == 40U) ? 0U : 1U, t_us);
+    }
+    assert_int_equal(T.n_markers, 0);
+    /* no new marker when the tracker is full */
+    fresh();
+    T.n_markers = SK_MAX_MARKERS;
+    t_us = 1000000;
+    for (i = 0; i < 100; i++, t_us += 10000) {
+        z[0] = on_body;
+        cand_frame(z, 1U, t_us);
+        assert_true(T.obs_label[0] == SK_LABEL_NONE);
+    }
+    assert_int_equal(T.n_markers, SK_MAX_MARKERS);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_pred_gate),
+        cmocka_unit_test(test_pred_gate_speed),
+        cmocka_unit_test(test_pred_only_seen_active),
+        cmocka_unit_test(test_pred_optimal_not_greedy),
+        cmocka_unit_test(test_pred_unbalanced),
+        cmocka_unit_test(test_stage_skeleton),
+        cmocka_unit_test(test_candidates),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
