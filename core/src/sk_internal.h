@@ -24,6 +24,9 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
 /* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
 void sk_label_stage_pred(sk_tracker_t *t);
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
+/* Exchange stage-1 labels of nearby markers on different segments when the
+ * skeleton's prediction clearly prefers it; returns the exchanges made. */
+uint32_t sk_label_swap_check(sk_tracker_t *t);
 void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
 
 /* sk_init_tpose.c: standing-pose initialization; fills t->model (scaled) and

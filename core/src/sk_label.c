@@ -102,6 +102,42 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
     return assign_gated(t, pred, gate, n_rows);
 }
 
+uint32_t sk_label_swap_check(sk_tracker_t *t)
+{
+    uint32_t a;
+    uint32_t b;
+    uint32_t swapped = 0U;
+    float near2 = t->params.swap_near_m * t->params.swap_near_m;
+    /* predictions from the previous pose (t->frames before this frame's
+     * solve) plus each marker's own motion: independent of this frame's labels */
+    for (a = 0U; a < t->n_markers; a++) {
+        const sk_marker_t *ma = &t->marker[a];
+        t->iw.pred[a] = sk_vec3_add(sk_frames_point(&t->frames, ma->segment, ma->off_m),
+                                    sk_vec3_scale(ma->vel_mps, t->dt_s));
+    }
+    for (a = 0U; a < t->n_markers; a++) {
+        for (b = a + 1U; b < t->n_markers; b++) {
+            int16_t oa = t->marker_obs[a];
+            int16_t ob = t->marker_obs[b];
+            if ((oa >= 0) && (ob >= 0) && (t->marker[a].segment != t->marker[b].segment) &&
+                (sk_vec3_dist2(t->obs[oa], t->obs[ob]) < near2)) {
+                float keep = sk_vec3_dist2(t->iw.pred[a], t->obs[oa]) + sk_vec3_dist2(t->iw.pred[b], t->obs[ob]);
+                float swap = sk_vec3_dist2(t->iw.pred[a], t->obs[ob]) + sk_vec3_dist2(t->iw.pred[b], t->obs[oa]);
+                /* the skeleton must clearly prefer the exchange */
+                if ((swap < (0.5f * keep)) && (keep > (0.005f * 0.005f))) {
+                    t->marker_obs[a] = ob;
+                    t->marker_obs[b] = oa;
+                    t->obs_label[oa] = (int16_t)b;
+                    t->obs_label[ob] = (int16_t)a;
+                    swapped++;
+                }
+            }
+        }
+    }
+    t->count.swaps_fixed += swapped;
+    return swapped;
+}
+
 static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z)
 {
     sk_vec3_t y = sk_mat3_tmulv(f->rmat[c->segment], sk_vec3_sub(z, f->pos_m[c->segment]));
@@ -112,25 +148,60 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
     c->pos_m = z;
 }
 
-/* A candidate that rode its segment long enough becomes marker n_markers,
- * labeled with observation j of this frame. */
+/* The unlabeled existing marker whose skeleton-predicted position is nearest
+ * to z, within reacquire_m; -1 when there is none. A point that rides the
+ * body where a lost marker should be is that marker coming back. */
+static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
+{
+    int32_t best = -1;
+    float bd = t->params.reacquire_m * t->params.reacquire_m;
+    uint32_t m;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if ((mk->active != 0U) && (t->marker_obs[m] < 0) && (mk->unseen_frames > 0U)) {
+            float d2 = sk_vec3_dist2(z, sk_frames_point(&t->frames, mk->segment, mk->off_m));
+            if (d2 < bd) {
+                bd = d2;
+                best = (int32_t)m;
+            }
+        }
+    }
+    return best;
+}
+
+/* A candidate that rode its segment long enough becomes a marker: a lost
+ * one it stands in for, or a new one (capacity permitting), labeled with
+ * observation j of this frame. */
 static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j)
 {
-    uint32_t id = t->n_markers;
-    sk_marker_t *mk = &t->marker[id];
+    int32_t old = lost_marker_near(t, t->obs[j]);
+    uint32_t id;
+    sk_marker_t *mk;
+    if (old >= 0) {
+        id = (uint32_t)old;
+        mk = &t->marker[id];
+        t->count.reacquired++;
+    } else {
+        id = t->n_markers;
+        mk = &t->marker[id];
+        mk->segment = c->segment;
+        t->n_markers++;
+        t->count.new_markers++;
+    }
     mk->active = 1U;
-    mk->segment = c->segment;
     mk->seen_last = 0U;
     mk->unseen_frames = 0U;
-    mk->seen_frames = 0U;
     mk->pos_m = t->obs[j];
     mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
-    sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
-    sk_kalman_marker_alts(mk, &t->model);
-    t->n_markers++;
+    if (old < 0) {
+        /* a lost marker keeps its offset: the pose, not the marker, is what
+         * drifted while it was away */
+        mk->seen_frames = 0U;
+        sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
+        sk_kalman_marker_alts(mk, &t->model);
+    }
     t->obs_label[j] = (int16_t)id;
     t->marker_obs[id] = (int16_t)j;
-    t->count.new_markers++;
     c->active = 0U;
 }
 
@@ -173,7 +244,8 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                         /* it does not ride this segment: start over on the best one now */
                         c->active = 0U;
                     } else if ((age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
-                               (c->local_spread < (0.01f * 0.01f)) && (t->n_markers < SK_MAX_MARKERS)) {
+                               (c->local_spread < (0.01f * 0.01f)) &&
+                               ((t->n_markers < SK_MAX_MARKERS) || (lost_marker_near(t, z) >= 0))) {
                         promote(t, c, j);
                     } else {
                         /* keep following it */

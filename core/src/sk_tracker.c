@@ -16,10 +16,13 @@ static void params_fill(sk_params_t *p)
     p->gate_pred_m = 0.03f;
     p->gate_speed_k = 0.5f;
     p->gate_skel_m = 0.04f;
-    p->gate_skel_wide_m = 0.04f;
+    p->gate_skel_wide_m = 0.06f;
     p->outlier_m = 0.05f;
+    p->swap_near_m = 0.05f;
+    p->innov_max_m = 0.03f;
     p->dup_m = 0.0005f;
     p->new_marker_s = 0.5f;
+    p->reacquire_m = 0.15f;
     p->lik_min = 0.3f;
     p->lik_init_min = 0.005f;
     p->lost_frames = 10U;
@@ -52,7 +55,7 @@ static bool params_ok(const sk_params_t *p)
             (p->init_method == SK_INIT_POSEDB) || (p->init_method == SK_INIT_EXTERNAL)) && (p->gate_pred_m > 0.0f) &&
            (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
            (p->gate_skel_wide_m < 10.0f) &&
-           (p->outlier_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->lik_min >= 0.0f) &&
+           (p->outlier_m > 0.0f) && (p->swap_near_m >= 0.0f) && (p->innov_max_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->reacquire_m >= 0.0f) && (p->reacquire_m < 10.0f) && (p->lik_min >= 0.0f) &&
            (p->lik_min <= 1.0f) && (p->lik_init_min >= 0.0f) && (p->lik_init_min <= p->lik_min) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
            (p->lost_cost_m > 0.0f) && (p->kf_fast_q >= 0.0f) && (p->kf_fast_r > 0.0f) && (p->kf_slow_q >= 0.0f) &&
            (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
@@ -302,7 +305,13 @@ static void update_markers(sk_tracker_t *t)
             if (t->params.update) {
                 uint32_t s = mk->segment;
                 sk_vec3_t y = sk_mat3_tmulv(t->frames.rmat[s], sk_vec3_sub(z, t->frames.pos_m[s]));
-                sk_kalman_marker_update(mk, &t->params, y, t->dt_s);
+                /* a jump of the measured offset is a labeling error or a bad
+                 * pose, not skin motion: do not let the filters follow it */
+                if (sk_vec3_dist2(y, mk->off_slow_m) > (t->params.innov_max_m * t->params.innov_max_m)) {
+                    t->count.innovations_rejected++;
+                } else {
+                    sk_kalman_marker_update(mk, &t->params, y, t->dt_s);
+                }
                 if (sk_kalman_marker_assoc(mk, t, z, t->dt_s)) {
                     t->count.segment_changes++;
                 }
@@ -429,6 +438,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     }
     /* 1. labeling from the previous frame, then the skeleton */
     sk_label_stage_pred(t);
+    (void)sk_label_swap_check(t);
     n_tg = collect_targets(t);
     st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
     if (sk_label_stage_skeleton(t) > 0U) {

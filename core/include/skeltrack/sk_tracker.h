@@ -85,8 +85,11 @@ typedef struct {
     float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
     float gate_skel_wide_m;  /* the same for segments with no labeled marker this frame */
     float outlier_m;         /* a labeled point further than this from its marker is dropped */
+    float swap_near_m;       /* labeled points closer than this are checked for a swap */
+    float innov_max_m;       /* an offset measurement further than this from R^_t is not fused */
     float dup_m;             /* points closer than this are duplicates */
     float new_marker_s;      /* a point must persist this long to become a marker */
+    float reacquire_m;       /* such a point this close to a lost marker's prediction is that marker */
     float lik_min;           /* segment likelihood at or above which a point is on the body */
     float lik_init_min;      /* lower bound at initialization and for rigidly riding new points */
     uint32_t lost_frames;    /* bad frames in a row that make a lost track */
@@ -152,6 +155,9 @@ typedef struct {
     uint32_t segment_changes;
     uint32_t solver_noconv;
     uint32_t outliers_dropped;
+    uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
+    uint32_t reacquired;       /* lost markers recovered from persistent points */
+    uint32_t innovations_rejected; /* offset updates skipped as implausible */
 } sk_counters_t;
 
 typedef struct {
