@@ -19,6 +19,7 @@
 #include "skeltrack/sk_linalg.h"
 
 #define TP_ICP_ITERS 6U
+#define TP_ICP_MAX_ITERS 20U
 #define TP_MIN_POINTS 8U
 #define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
 #define TP_ERR_CAP_M 0.10f     /* residual cap per point in the score */
@@ -42,7 +43,7 @@ static sk_vec3_t skin_point_local(const sk_model_t *m, const sk_frames_t *f, uin
 }
 
 /* ICP fit of t->model at *pose to the valid points; returns the score. */
-static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, float *rms_out)
+static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
 {
     sk_solve_params_t sp = t->params.solve;
     uint32_t it;
@@ -54,7 +55,7 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, float *rms_out)
     uint8_t occ[SK_MAX_SEGMENTS];
     sp.max_iter = 5U;
     sp.huber_m = 0.03f;
-    for (it = 0U; it < TP_ICP_ITERS; it++) {
+    for (it = 0U; (it < iters) && (it < TP_ICP_MAX_ITERS); it++) {
         uint32_t n_tg = 0U;
         (void)sk_fk(&t->model, pose, &t->frames);
         for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
@@ -117,6 +118,8 @@ typedef struct {
     float cx;
     float cy;
     float yaw;
+    float yaw_feet;     /* heading from the body's centroid to its lowest points */
+    bool have_feet;
     uint32_t n;
 } tp_cloud_t;
 
@@ -163,6 +166,31 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
         k = 1U;
     }
     c->yaw = atan2f(evec[3U + k], evec[k]);
+    /* feet point forward: the lowest tenth of the cloud lies ahead of the
+     * body's vertical axis when standing */
+    {
+        float lim = c->floor_z + (0.1f * (c->top_z - c->floor_z));
+        float fx = 0.0f;
+        float fy = 0.0f;
+        uint32_t nf = 0U;
+        for (j = 0U; j < t->n_valid; j++) {
+            if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs[j].z < lim)) {
+                fx += t->obs[j].x;
+                fy += t->obs[j].y;
+                nf++;
+            }
+        }
+        c->have_feet = false;
+        c->yaw_feet = 0.0f;
+        if (nf >= 2U) {
+            fx = (fx / (float)nf) - c->cx;
+            fy = (fy / (float)nf) - c->cy;
+            if (((fx * fx) + (fy * fy)) > (0.02f * 0.02f)) {
+                c->have_feet = true;
+                c->yaw_feet = atan2f(fy, fx);
+            }
+        }
+    }
 }
 
 /* Place the scaled rest model (arms abducted arm_rad) on the cloud at yaw. */
@@ -190,96 +218,123 @@ static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, fl
     t->iw.pose.root_m.z += (c->floor_z - (0.02f * h)) + dz;
 }
 
-sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+/* The best hypothesis so far. */
+typedef struct {
+    float score;
+    float rms;
+    float yaw;
+    float h;
+    float dz;
+    uint32_t arm;
+} tp_best_t;
+
+/* Fit one hypothesis and keep it when it beats *b. */
+static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float yaw, uint32_t arm, float h,
+                           float dz)
 {
     static const float arm_deg[3] = {0.0f, 45.0f, 90.0f};
-    static const float scale[3] = {0.94f, 1.0f, 1.06f};
-    static const float fine_scale[3] = {0.97f, 1.0f, 1.03f};
+    int32_t la = sk_model_find_segment(t->model_ref, "l_upperarm");
+    int32_t ra = sk_model_find_segment(t->model_ref, "r_upperarm");
+    float rms = 1.0f;
+    if ((arm < 3U) && (sk_model_scale(t->model_ref, h, &t->model) == SK_OK)) {
+        float score;
+        place_hypothesis(t, c, yaw, arm_deg[arm] * 0.017453293f, la, ra, h, dz);
+        score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, &rms);
+        if (score < b->score) {
+            b->score = score;
+            b->rms = rms;
+            b->yaw = yaw;
+            b->arm = arm;
+            b->h = h;
+            b->dz = dz;
+            t->iw.best_pose = t->iw.pose;
+            t->iw.best_model = t->model;
+        }
+    }
+}
+
+sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+{
+    static const float fine_scale[5] = {0.94f, 0.97f, 1.0f, 1.03f, 1.06f};
+    static const float fine_dz[5] = {-0.05f, -0.025f, 0.0f, 0.025f, 0.05f};
+    static const float fine_yaw[2] = {-0.2f, 0.2f};
     const sk_model_t *ref = t->model_ref;
     tp_cloud_t c;
+    tp_best_t b;
     sk_status_t st = SK_OK;
-    float yaw0;
     float h0;
-    float best = 1.0e30f;
-    float best_rms = 1.0f;
-    float best_yaw = 0.0f;
-    float best_h = 1.0f;
-    uint32_t best_arm = 0U;
-    bool refine;
-    uint32_t hs;
+    uint32_t k;
     uint32_t ia;
-    uint32_t is;
     uint32_t n_arm = 1U;
-    uint32_t n_scale = 3U;
+    bool fixed_h = (t->params.height_m > 0.0f);
     bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
-    int32_t la = sk_model_find_segment(ref, "l_upperarm");
-    int32_t ra = sk_model_find_segment(ref, "r_upperarm");
+    b.score = 1.0e30f;
+    b.rms = 1.0f;
+    b.yaw = 0.0f;
+    b.h = 1.0f;
+    b.dz = 0.0f;
+    b.arm = 0U;
     cloud_stats(t, &c);
-    yaw0 = c.yaw;
     if (biped) {
-        /* the major axis is left-right: forward is perpendicular to it */
-        yaw0 -= 1.5707963f;
         h0 = (c.top_z - c.floor_z) / 0.96f;
-        if ((la >= 0) && (ra >= 0)) {
+        if ((sk_model_find_segment(ref, "l_upperarm") >= 0) && (sk_model_find_segment(ref, "r_upperarm") >= 0)) {
             n_arm = 3U;
         }
     } else {
         h0 = (c.top_z - c.floor_z) / 1.10f;
     }
-    if (t->params.height_m > 0.0f) {
+    if (fixed_h) {
         h0 = t->params.height_m;
-        n_scale = 1U;
     }
     if ((c.n < TP_MIN_POINTS) || !(h0 > 0.05f) || !(h0 < 5.0f)) {
         st = SK_E_CANNOT_INIT;
     }
-    for (hs = 0U; (hs < 2U) && (st == SK_OK); hs++) {
-        float yaw = yaw0 + ((hs == 0U) ? 0.0f : 3.14159265f);
-        for (ia = 0U; ia < n_arm; ia++) {
-            for (is = 0U; is < n_scale; is++) {
-                float h = h0 * ((n_scale == 1U) ? 1.0f : scale[is]);
-                float rms = 1.0f;
-                if (sk_model_scale(ref, h, &t->model) == SK_OK) {
-                    float score;
-                    place_hypothesis(t, &c, yaw, arm_deg[ia] * 0.017453293f, la, ra, h, 0.0f);
-                    score = icp_fit(t, &t->iw.pose, &rms);
-                    if (score < best) {
-                        best = score;
-                        best_rms = rms;
-                        best_yaw = yaw;
-                        best_arm = ia;
-                        best_h = h;
-                        t->iw.best_pose = t->iw.pose;
-                        t->iw.best_model = t->model;
-                    }
-                }
+    /* coarse: eight headings from the cloud's principal axis (a standing
+     * cloud with arms down need not be widest from left to right), every arm
+     * pose, the estimated height */
+    for (k = 0U; (k < 11U) && (st == SK_OK); k++) {
+        float yaw = c.yaw + (0.78539816f * (float)k);
+        if (k >= 8U) {
+            /* and around the heading the feet give */
+            yaw = c.yaw_feet + (0.35f * ((float)k - 9.0f));
+        }
+        if ((k < 8U) || (biped && c.have_feet)) {
+            for (ia = 0U; ia < n_arm; ia++) {
+                try_hypothesis(t, &c, &b, yaw, ia, h0, 0.0f);
             }
         }
     }
-    /* refine the winner: finer scale and height above the floor, which the
-     * cylinders of the legs and trunk hardly constrain on their own */
-    refine = (st == SK_OK) && (best < 1.0e29f);
-    for (is = 0U; (is < 3U) && refine; is++) {
+    /* fine: scale, height above the floor (which the cylinders of legs and
+     * trunk hardly constrain on their own) and heading around the winner */
+    if ((st == SK_OK) && (b.score < 1.0e29f)) {
+        float h1 = b.h;
         uint32_t iz;
-        for (iz = 0U; iz < 5U; iz++) {
-            float h = best_h * fine_scale[is];
-            float dz = (0.025f * (float)iz) - 0.05f;
-            float rms = 1.0f;
-            if (((is != 1U) || (iz != 2U)) && (sk_model_scale(ref, h, &t->model) == SK_OK)) {
-                float score;
-                place_hypothesis(t, &c, best_yaw, arm_deg[best_arm] * 0.017453293f, la, ra, h, dz);
-                score = icp_fit(t, &t->iw.pose, &rms);
-                if (score < best) {
-                    best = score;
-                    best_rms = rms;
-                    t->iw.best_pose = t->iw.pose;
-                    t->iw.best_model = t->model;
+        for (k = 0U; k < 5U; k++) {
+            for (iz = 0U; iz < 5U; iz++) {
+                if (((k != 2U) || (iz != 2U)) && (!fixed_h || (k == 2U))) {
+                    try_hypothesis(t, &c, &b, b.yaw, b.arm, h1 * fine_scale[k], fine_dz[iz]);
                 }
             }
         }
+        h1 = b.yaw;
+        for (k = 0U; k < 2U; k++) {
+            try_hypothesis(t, &c, &b, h1 + fine_yaw[k], b.arm, b.h, b.dz);
+        }
+        /* polish the winner with a longer ICP */
+        t->model = t->iw.best_model;
+        t->iw.pose = t->iw.best_pose;
+        {
+            float rms = 1.0f;
+            float score = icp_fit(t, &t->iw.pose, TP_ICP_MAX_ITERS, &rms);
+            if (score < b.score) {
+                b.score = score;
+                b.rms = rms;
+                t->iw.best_pose = t->iw.pose;
+            }
+        }
     }
-    t->iw.best_rms_m = best_rms;
-    if ((st == SK_OK) && (!(best < 1.0e29f) || !(best_rms <= t->params.init_max_rms_m))) {
+    t->iw.best_rms_m = b.rms;
+    if ((st == SK_OK) && (!(b.score < 1.0e29f) || !(b.rms <= t->params.init_max_rms_m))) {
         st = SK_E_CANNOT_INIT;
     }
     if (st == SK_OK) {

@@ -181,7 +181,7 @@ static void test_standing_starts_t_a(void **state)
  * fixes the 90 deg cases but 0.2-0.4 rad errors remain (the ICP does not
  * turn the trunk). Set to 0 when fixed: the test then asserts.
  */
-#define KNOWN_BUG_TPOSE_ARMS_DOWN_HEADING 1
+#define KNOWN_BUG_TPOSE_ARMS_DOWN_HEADING 0
 
 static void test_standing_starts_arms_down(void **state)
 {
