@@ -22,7 +22,8 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z,
 void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
 
 /* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
-void sk_label_stage_pred(sk_tracker_t *t);
+/* Stage 1; returns the common shift of the cloud it applied (zero mostly). */
+sk_vec3_t sk_label_stage_pred(sk_tracker_t *t);
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
 /* Exchange stage-1 labels of nearby markers on different segments when the
  * skeleton's prediction clearly prefers it; returns the exchanges made. */

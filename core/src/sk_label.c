@@ -51,11 +51,78 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float
     return made;
 }
 
-void sk_label_stage_pred(sk_tracker_t *t)
+/* Median of n floats (sorted in place, n <= SK_MAX_MARKERS). */
+static float median_inplace(float *v, uint32_t n)
+{
+    uint32_t i;
+    for (i = 1U; i < n; i++) {
+        float x = v[i];
+        uint32_t j = i;
+        while ((j > 0U) && (v[j - 1U] > x)) {
+            v[j] = v[j - 1U];
+            j--;
+        }
+        v[j] = x;
+    }
+    return (n > 0U) ? v[n / 2U] : 0.0f;
+}
+
+/* The whole cloud moved far beyond the predictions (a jump of the subject or
+ * of the calibration): estimate the common shift from each prediction's
+ * nearest point and return it (zero when there is no clear one). */
+static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows)
+{
+    float *dx = t->iw.tmp;
+    float *dy = &t->iw.tmp[SK_MAX_MARKERS];
+    float *dz = &t->iw.tmp[(size_t)2U * (size_t)SK_MAX_MARKERS];
+    uint32_t n = 0U;
+    uint32_t i;
+    uint32_t j;
+    sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
+    for (i = 0U; (i < n_rows) && (i < SK_MAX_MARKERS); i++) {
+        float bd = t->params.shift_max_m * t->params.shift_max_m;
+        int32_t bj = -1;
+        for (j = 0U; j < t->n_valid; j++) {
+            if (t->obs_state[j] == SK_OBS_VALID) {
+                float d2 = sk_vec3_dist2(pred[i], t->obs[j]);
+                if (d2 < bd) {
+                    bd = d2;
+                    bj = (int32_t)j;
+                }
+            }
+        }
+        if (bj >= 0) {
+            sk_vec3_t d = sk_vec3_sub(t->obs[bj], pred[i]);
+            dx[n] = d.x;
+            dy[n] = d.y;
+            dz[n] = d.z;
+            n++;
+        }
+    }
+    if (n >= 4U) {
+        shift = sk_vec3(median_inplace(dx, n), median_inplace(dy, n), median_inplace(dz, n));
+    }
+    return shift;
+}
+
+static void clear_labels(sk_tracker_t *t)
+{
+    uint32_t m;
+    for (m = 0U; m < t->n_markers; m++) {
+        int16_t o = t->marker_obs[m];
+        if (o >= 0) {
+            t->obs_label[o] = SK_LABEL_NONE;
+            t->marker_obs[m] = -1;
+        }
+    }
+}
+
+sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
 {
     uint32_t n_rows = 0U;
     uint32_t m;
-    /* predicted positions live in the solver's target array for now */
+    uint32_t made;
+    sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
     sk_vec3_t *pred = t->iw.pred;
     float *gate = t->iw.gate;
     for (m = 0U; m < t->n_markers; m++) {
@@ -69,7 +136,32 @@ void sk_label_stage_pred(sk_tracker_t *t)
             n_rows++;
         }
     }
-    (void)assign_gated(t, pred, gate, n_rows);
+    made = assign_gated(t, pred, gate, n_rows);
+    if ((n_rows >= 4U) && ((2U * made) < n_rows)) {
+        /* most predictions found nothing: try them shifted by the cloud's
+         * common motion, and keep that if it explains more */
+        shift = common_shift(t, pred, n_rows);
+        if (sk_vec3_norm(shift) > t->params.gate_pred_m) {
+            uint32_t i;
+            clear_labels(t);
+            for (i = 0U; i < n_rows; i++) {
+                pred[i] = sk_vec3_add(pred[i], shift);
+            }
+            if (assign_gated(t, pred, gate, n_rows) > made) {
+                t->count.shifts++;
+            } else {
+                clear_labels(t);
+                for (i = 0U; i < n_rows; i++) {
+                    pred[i] = sk_vec3_sub(pred[i], shift);
+                }
+                (void)assign_gated(t, pred, gate, n_rows);
+                shift = sk_vec3(0.0f, 0.0f, 0.0f);
+            }
+        } else {
+            shift = sk_vec3(0.0f, 0.0f, 0.0f);
+        }
+    }
+    return shift;
 }
 
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
@@ -119,7 +211,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
         for (b = a + 1U; b < t->n_markers; b++) {
             int16_t oa = t->marker_obs[a];
             int16_t ob = t->marker_obs[b];
-            if ((oa >= 0) && (ob >= 0) && (t->marker[a].segment != t->marker[b].segment) &&
+            if ((oa >= 0) && (ob >= 0) &&
                 (sk_vec3_dist2(t->obs[oa], t->obs[ob]) < near2)) {
                 float keep = sk_vec3_dist2(t->iw.pred[a], t->obs[oa]) + sk_vec3_dist2(t->iw.pred[b], t->obs[ob]);
                 float swap = sk_vec3_dist2(t->iw.pred[a], t->obs[ob]) + sk_vec3_dist2(t->iw.pred[b], t->obs[oa]);

@@ -15,6 +15,7 @@ static void params_fill(sk_params_t *p)
     p->update = true;
     p->gate_pred_m = 0.03f;
     p->gate_speed_k = 0.5f;
+    p->shift_max_m = 1.0f;
     p->gate_skel_m = 0.04f;
     p->gate_skel_wide_m = 0.06f;
     p->outlier_m = 0.05f;
@@ -53,7 +54,8 @@ static bool params_ok(const sk_params_t *p)
 {
     return ((p->init_method == SK_INIT_TPOSE) || (p->init_method == SK_INIT_KMEANS) ||
             (p->init_method == SK_INIT_POSEDB) || (p->init_method == SK_INIT_EXTERNAL)) && (p->gate_pred_m > 0.0f) &&
-           (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
+           (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->shift_max_m >= 0.0f) &&
+           (p->shift_max_m < 100.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
            (p->gate_skel_wide_m < 10.0f) &&
            (p->outlier_m > 0.0f) && (p->swap_near_m >= 0.0f) && (p->innov_max_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->reacquire_m >= 0.0f) && (p->reacquire_m < 10.0f) && (p->lik_min >= 0.0f) &&
            (p->lik_min <= 1.0f) && (p->lik_init_min >= 0.0f) && (p->lik_init_min <= p->lik_min) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
@@ -424,6 +426,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
 {
     sk_solve_info_t info;
     sk_status_t st;
+    sk_vec3_t shift;
     uint32_t n_tg;
     uint32_t m;
     uint32_t n_active = 0U;
@@ -437,7 +440,13 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         n_active += t->marker[m].active;
     }
     /* 1. labeling from the previous frame, then the skeleton */
-    sk_label_stage_pred(t);
+    shift = sk_label_stage_pred(t);
+    if (sk_vec3_norm2(shift) > 0.0f) {
+        /* the subject jumped: start the solve from the shifted pose */
+        t->pose.root_m = sk_vec3_add(t->pose.root_m, shift);
+        t->pose_prev.root_m = t->pose.root_m;
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+    }
     (void)sk_label_swap_check(t);
     n_tg = collect_targets(t);
     st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);

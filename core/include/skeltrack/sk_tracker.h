@@ -82,6 +82,7 @@ typedef struct {
     bool update;             /* Kalman update of offsets and segments (paper VI) */
     float gate_pred_m;       /* stage-1 gate around a marker's predicted position */
     float gate_speed_k;      /* stage-1 gate grows by this times the predicted step */
+    float shift_max_m;       /* largest common jump of the cloud that stage 1 follows */
     float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
     float gate_skel_wide_m;  /* the same for segments with no labeled marker this frame */
     float outlier_m;         /* a labeled point further than this from its marker is dropped */
@@ -157,6 +158,7 @@ typedef struct {
     uint32_t outliers_dropped;
     uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
+    uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
     uint32_t innovations_rejected; /* offset updates skipped as implausible */
 } sk_counters_t;
 
@@ -182,6 +184,7 @@ typedef struct {
 typedef struct {
     sk_vec3_t pred[SK_MAX_OBS];   /* predicted marker positions while labeling */
     float gate[SK_MAX_OBS];       /* their gates */
+    float tmp[3U * SK_MAX_MARKERS]; /* scratch of the shift estimate */
     uint8_t obs_seg[SK_MAX_OBS];
     float obs_lik[SK_MAX_OBS];
     sk_pose_t best_pose;
