@@ -272,7 +272,12 @@ static void mat_mul(const double a[3][3], const double b[3][3], double o[3][3])
 
 void bvhr_positions(const bvhr_t *b, long f, double *out)
 {
-    static double rot[BVHR_MAX_JOINTS][3][3];
+    bvhr_pose(b, f, out, NULL);
+}
+
+void bvhr_pose(const bvhr_t *b, long f, double *out, double *rot_out)
+{
+    double rot[BVHR_MAX_JOINTS][3][3];
     int i;
     int k;
     const double *mo;
@@ -316,5 +321,8 @@ void bvhr_positions(const bvhr_t *b, long f, double *out)
             }
             mat_mul(rot[j->parent], local, rot[i]);
         }
+    }
+    if (rot_out != NULL) {
+        memcpy(rot_out, rot, sizeof(double) * 9U * (size_t)b->n_joints);
     }
 }

@@ -44,5 +44,9 @@ int bvhr_find(const bvhr_t *b, const char *name);
 /* World positions of every joint in frame f (out: n_joints*3 doubles),
  * in file axes and units. f is clamped into range. */
 void bvhr_positions(const bvhr_t *b, long f, double *out);
+/* Positions as bvhr_positions and, when rot is not NULL, the world rotation
+ * of every joint (n_joints row-major 3x3 matrices, file axes: a joint's
+ * rotation moves its children's offsets). */
+void bvhr_pose(const bvhr_t *b, long f, double *pos, double *rot);
 
 #endif

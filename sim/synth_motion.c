@@ -1426,13 +1426,6 @@ static int bvh_pick(const bvhr_t *b, const char *const *names)
     return -1;
 }
 
-static sk_vec3_t bvh_pos(const double *p, int j, double sc)
-{
-    /* file Y-up (x right/left, y up, z forward) -> world Z-up: a cyclic
-     * permutation, i.e. a proper rotation (no mirroring) */
-    return sk_vec3((float)(p[j * 3 + 2] * sc), (float)(p[j * 3] * sc), (float)(p[j * 3 + 1] * sc));
-}
-
 static sk_quat_t frame_quat(sk_vec3_t lat, sk_vec3_t up)
 {
     sk_vec3_t yv, zv, xv;
@@ -1445,6 +1438,184 @@ static sk_quat_t frame_quat(sk_vec3_t lat, sk_vec3_t up)
     r.m[1][0] = xv.y; r.m[1][1] = yv.y; r.m[1][2] = zv.y;
     r.m[2][0] = xv.z; r.m[2][1] = yv.z; r.m[2][2] = zv.z;
     return sk_quat_from_mat3(r);
+}
+
+#define BVH_LOWPASS_HZ 8.0 /* capture smoothing before retargeting */
+
+/* Indices of the per-frame vectors the retargeting reads (bvh_vectors). */
+enum {
+    BV_LHIP = 0, BV_RHIP, BV_LKNEE, BV_RKNEE, BV_LANK, BV_RANK, BV_LTOE, BV_RTOE, BV_BACK, BV_CHEST, BV_NECK,
+    BV_HEAD, BV_HEADEND, BV_LSH, BV_RSH, BV_LEL, BV_REL, BV_LWR, BV_RWR, BV_LFI, BV_RFI, BV_HIPS,
+    BV_NJ, /* joint positions above, reference directions below */
+    BV_PELVIS_UP = BV_NJ, BV_PELVIS_FWD, BV_CHEST_FWD, BV_NECK_FWD, BV_HEAD_FWD, BV_LTH_FWD, BV_RTH_FWD,
+    BV_LUA_FWD, BV_RUA_FWD, BV_N
+};
+
+/* File axes (Y up, x the subject's left, z forward in the rest pose) to the
+ * world (x forward, y left, z up): a cyclic permutation, a proper rotation. */
+static sk_vec3_t bvh_conv(const double v[3], double sc)
+{
+    return sk_vec3((float)(v[2] * sc), (float)(v[0] * sc), (float)(v[1] * sc));
+}
+
+/* Direction d (file axes) rotated by joint j's world rotation, converted. */
+static sk_vec3_t bvh_dir(const double *rot, int j, double dx, double dy, double dz)
+{
+    const double *r = rot + 9 * j;
+    double v[3];
+    v[0] = r[0] * dx + r[1] * dy + r[2] * dz;
+    v[1] = r[3] * dx + r[4] * dy + r[5] * dz;
+    v[2] = r[6] * dx + r[7] * dy + r[8] * dz;
+    return bvh_conv(v, 1.0);
+}
+
+/* Component of r perpendicular to the unit vector u. */
+static sk_vec3_t perp(sk_vec3_t r, sk_vec3_t u)
+{
+    return sk_vec3_sub(r, sk_vec3_scale(u, sk_vec3_dot(r, u)));
+}
+
+/* Orthonormal frame (columns) from a primary direction b and a secondary r
+ * (its part perpendicular to b). 0, or -1 when degenerate. */
+static int two_vec_frame(sk_vec3_t b, sk_vec3_t r, double f[3][3])
+{
+    double e1[3], e2[3], n1, n2, d;
+    int i;
+    e1[0] = (double)b.x; e1[1] = (double)b.y; e1[2] = (double)b.z;
+    n1 = sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+    if (!(n1 > 1e-9)) {
+        return -1;
+    }
+    for (i = 0; i < 3; i++) {
+        e1[i] /= n1;
+    }
+    e2[0] = (double)r.x; e2[1] = (double)r.y; e2[2] = (double)r.z;
+    d = e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2];
+    for (i = 0; i < 3; i++) {
+        e2[i] -= d * e1[i];
+    }
+    n2 = sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
+    if (!(n2 > 1e-6)) {
+        return -1;
+    }
+    for (i = 0; i < 3; i++) {
+        e2[i] /= n2;
+        f[i][0] = e1[i];
+        f[i][1] = e2[i];
+    }
+    f[0][2] = e1[1] * e2[2] - e1[2] * e2[1];
+    f[1][2] = e1[2] * e2[0] - e1[0] * e2[2];
+    f[2][2] = e1[0] * e2[1] - e1[1] * e2[0];
+    return 0;
+}
+
+/* World rotation taking the rest (b0, r0) onto the target (b1, r1): b0 maps
+ * exactly onto b1's direction, r0 as near r1 as that allows. 0 / -1. */
+static int two_vec_rot(sk_vec3_t b0, sk_vec3_t r0, sk_vec3_t b1, sk_vec3_t r1, sk_quat_t *q)
+{
+    double f0[3][3], f1[3][3];
+    sk_mat3_t m;
+    int i, j;
+    if (two_vec_frame(b0, r0, f0) != 0 || two_vec_frame(b1, r1, f1) != 0) {
+        return -1;
+    }
+    for (i = 0; i < 3; i++) {
+        for (j = 0; j < 3; j++) {
+            m.m[i][j] = (float)(f1[i][0] * f0[j][0] + f1[i][1] * f0[j][1] + f1[i][2] * f0[j][2]);
+        }
+    }
+    *q = sk_quat_from_mat3(m);
+    (void)sk_quat_normalize(*q, q);
+    return 0;
+}
+
+/* The vectors of one BVH frame: joint positions (world axes, scaled by sc)
+ * and the reference directions that fix each segment's twist. */
+static void bvh_vectors(const bvhr_t *b, long f, const int *J, double sc, double *pos, double *rot, sk_vec3_t *V)
+{
+    int i;
+    bvhr_pose(b, f, pos, rot);
+    for (i = 0; i < BV_NJ; i++) {
+        V[i] = bvh_conv(pos + 3 * J[i], sc);
+    }
+    /* the rest pose of the capture stands upright facing file +z; a joint's
+     * rotation carries that forward (and up) with the bones it moves */
+    V[BV_PELVIS_UP] = bvh_dir(rot, J[BV_HIPS], 0.0, 1.0, 0.0);
+    V[BV_PELVIS_FWD] = bvh_dir(rot, J[BV_HIPS], 0.0, 0.0, 1.0);
+    V[BV_CHEST_FWD] = bvh_dir(rot, J[BV_CHEST], 0.0, 0.0, 1.0);
+    V[BV_NECK_FWD] = bvh_dir(rot, J[BV_NECK], 0.0, 0.0, 1.0);
+    V[BV_HEAD_FWD] = bvh_dir(rot, J[BV_HEAD], 0.0, 0.0, 1.0);
+    V[BV_LTH_FWD] = bvh_dir(rot, J[BV_LHIP], 0.0, 0.0, 1.0);
+    V[BV_RTH_FWD] = bvh_dir(rot, J[BV_RHIP], 0.0, 0.0, 1.0);
+    V[BV_LUA_FWD] = bvh_dir(rot, J[BV_LSH], 0.0, 0.0, 1.0);
+    V[BV_RUA_FWD] = bvh_dir(rot, J[BV_RSH], 0.0, 0.0, 1.0);
+}
+
+/* Set segment s so that its rest bone (end_m) points along bone and its
+ * rest reference ref0 (segment frame) turns towards ref (world); the parent
+ * is already placed (W[parent]). Clamped into the limits; W[s] updated. */
+static void bvh_set_seg(const sk_model_t *m, int s, sk_vec3_t bone, sk_vec3_t ref, sk_vec3_t ref0, sk_pose_t *pose,
+                        sk_quat_t *W, double *excess)
+{
+    int par = (int)m->seg[s].parent;
+    sk_quat_t Wt;
+    if (two_vec_rot(m->seg[s].end_m, ref0, bone, ref, &Wt) != 0) {
+        /* no usable twist reference: the shortest turn from the parent's */
+        sk_vec3_t d0 = sk_quat_rotate(W[par], m->seg[s].end_m);
+        Wt = sk_quat_mul(sk_quat_from_to(d0, bone), W[par]);
+    }
+    pose->q[s] = clamp_q(m, s, sk_quat_mul(sk_quat_conj(W[par]), Wt), excess);
+    (void)sk_quat_normalize(sk_quat_mul(W[par], pose->q[s]), &W[s]);
+}
+
+/* Twist reference of a thigh or upper arm: the direction its distal joint
+ * bends towards (sg = -1 for the knee, which flexes backwards, +1 for the
+ * elbow), strong when bent, with the capture's own segment forward as the
+ * fallback when the limb is straight. */
+static sk_vec3_t limb_ref(sk_vec3_t a, sk_vec3_t b, sk_vec3_t c, sk_vec3_t fwd, float sg)
+{
+    sk_vec3_t u, v, r;
+    if (sk_vec3_normalize(sk_vec3_sub(b, a), &u) != SK_OK || sk_vec3_normalize(sk_vec3_sub(c, b), &v) != SK_OK) {
+        return fwd;
+    }
+    r = sk_vec3_add(sk_vec3_scale(perp(v, u), 4.0f * sg), perp(fwd, u));
+    return r;
+}
+
+/* Zero-lag low-pass of one channel (stride apart, n samples): a
+ * second-order Butterworth run forwards and backwards (4th order, no phase
+ * shift), started at rest on the end samples. Optical captures carry
+ * millimetre jitter that differentiates into pelvis accelerations of
+ * 50 m/s^2 at 120 Hz (CMU 131_01); 6-8 Hz is the usual cut-off for gait
+ * kinematics (Winter 2009, ch. 2). */
+static void lowpass_zero_lag(float *x, long n, long stride, double fc_hz, double rate_hz)
+{
+    double k = tan(SYNTH_PI * fc_hz / rate_hz);
+    double q = 1.0 / sqrt(2.0);
+    double norm = 1.0 / (1.0 + k / q + k * k);
+    double b0 = k * k * norm, b1 = 2.0 * b0, b2 = b0;
+    double a1 = 2.0 * (k * k - 1.0) * norm, a2 = (1.0 - k / q + k * k) * norm;
+    int pass;
+    if (n < 4 || !(fc_hz < 0.45 * rate_hz)) {
+        return;
+    }
+    for (pass = 0; pass < 2; pass++) {
+        long i0 = pass == 0 ? 0 : n - 1;
+        long di = pass == 0 ? 1 : -1;
+        double x1 = (double)x[i0 * stride], x2 = x1, y1 = x1, y2 = x1;
+        long c, i;
+        for (c = 0; c < n; c++) {
+            double xi, yi;
+            i = i0 + c * di;
+            xi = (double)x[i * stride];
+            yi = b0 * xi + b1 * x1 + b2 * x2 - a1 * y1 - a2 * y2;
+            x2 = x1;
+            x1 = xi;
+            y2 = y1;
+            y1 = yi;
+            x[i * stride] = (float)yi;
+        }
+    }
 }
 
 static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
@@ -1460,7 +1631,7 @@ static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
     static const char *const n_rtoe[] = {"RightToeBase", "RightToe", NULL};
     static const char *const n_back[] = {"LowerBack", "lowerback", "Spine", NULL};
     static const char *const n_chest[] = {"Spine1", "Chest2", "Chest", NULL};
-    static const char *const n_neck[] = {"lowerneck", "Neck", NULL};
+    static const char *const n_neck[] = {"Neck", "lowerneck", NULL};
     static const char *const n_head[] = {"Head", NULL};
     static const char *const n_headend[] = {"Head_End", NULL};
     static const char *const n_lsh[] = {"LeftArm", "LeftShoulder", NULL};
@@ -1471,21 +1642,23 @@ static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
     static const char *const n_rwr[] = {"RightHand", "RightWrist", NULL};
     static const char *const n_lfi[] = {"LeftFingerBase", "LFingers", "lhand", NULL};
     static const char *const n_rfi[] = {"RightFingerBase", "RFingers", "rhand", NULL};
+    static const char *const n_hips[] = {"Hips", NULL};
+    static const char *const *const names[BV_NJ] = {
+        n_lhip, n_rhip, n_lknee, n_rknee, n_lank, n_rank, n_ltoe, n_rtoe, n_back, n_chest, n_neck,
+        n_head, n_headend, n_lsh, n_rsh, n_lel, n_rel, n_lwr, n_rwr, n_lfi, n_rfi, n_hips};
     const sk_model_t *m = &out->model;
+    const sk_vec3_t ex = sk_vec3(1.0f, 0.0f, 0.0f), ey = sk_vec3(0.0f, 1.0f, 0.0f);
     hseg_t h;
     bvhr_t b;
-    int J[21];
-    double *pa = NULL, *pb = NULL;
+    int J[BV_NJ];
+    double *pos = NULL, *rot = NULL;
+    sk_vec3_t *V = NULL; /* n_frames * BV_N */
     double sc, legm, legb;
     double excess = 0.0;
     long f;
     int i;
     double zmin = 1e9;
     double cx = 0.0, cy = 0.0;
-    /* bone (start, end joint index into J) per mapped segment */
-    int bone_seg[16];
-    int bone_a[16], bone_b[16];
-    int nb = 0;
 
     if (human_segments(m, &h, err, errlen) != 0) {
         return -1;
@@ -1493,114 +1666,119 @@ static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
     if (bvhr_read(out->params.motion_bvh, &b, err, errlen) != 0) {
         return -1;
     }
-    J[0] = bvh_pick(&b, n_lhip); J[1] = bvh_pick(&b, n_rhip);
-    J[2] = bvh_pick(&b, n_lknee); J[3] = bvh_pick(&b, n_rknee);
-    J[4] = bvh_pick(&b, n_lank); J[5] = bvh_pick(&b, n_rank);
-    J[6] = bvh_pick(&b, n_ltoe); J[7] = bvh_pick(&b, n_rtoe);
-    J[8] = bvh_pick(&b, n_back); J[9] = bvh_pick(&b, n_chest);
-    J[10] = bvh_pick(&b, n_neck); J[11] = bvh_pick(&b, n_head);
-    J[12] = bvh_pick(&b, n_headend);
-    J[13] = bvh_pick(&b, n_lsh); J[14] = bvh_pick(&b, n_rsh);
-    J[15] = bvh_pick(&b, n_lel); J[16] = bvh_pick(&b, n_rel);
-    J[17] = bvh_pick(&b, n_lwr); J[18] = bvh_pick(&b, n_rwr);
-    J[19] = bvh_pick(&b, n_lfi); J[20] = bvh_pick(&b, n_rfi);
-    for (i = 0; i < 21; i++) {
+    for (i = 0; i < BV_NJ; i++) {
+        J[i] = bvh_pick(&b, names[i]);
         if (J[i] < 0) {
-            snprintf(err, errlen, "%s: BVH lacks a joint the human mapping needs (#%d; CMU naming expected)",
-                     out->params.motion_bvh, i);
+            snprintf(err, errlen, "%s: BVH lacks joint '%s' (or an alias) the human mapping needs",
+                     out->params.motion_bvh, names[i][0]);
             bvhr_free(&b);
             return -1;
         }
     }
-    bone_seg[nb] = h.abdomen; bone_a[nb] = 8; bone_b[nb++] = 9;
-    bone_seg[nb] = h.neck; bone_a[nb] = 10; bone_b[nb++] = 11;
-    bone_seg[nb] = h.head; bone_a[nb] = 11; bone_b[nb++] = 12;
-    for (i = 0; i < 2; i++) {
-        bone_seg[nb] = h.uarm[i]; bone_a[nb] = 13 + i; bone_b[nb++] = 15 + i;
-        bone_seg[nb] = h.farm[i]; bone_a[nb] = 15 + i; bone_b[nb++] = 17 + i;
-        bone_seg[nb] = h.hand[i]; bone_a[nb] = 17 + i; bone_b[nb++] = 19 + i;
-        bone_seg[nb] = h.thigh[i]; bone_a[nb] = i; bone_b[nb++] = 2 + i;
-        bone_seg[nb] = h.shank[i]; bone_a[nb] = 2 + i; bone_b[nb++] = 4 + i;
-        bone_seg[nb] = h.foot[i]; bone_a[nb] = 4 + i; bone_b[nb++] = 6 + i;
-    }
-    pa = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
-    pb = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
-    if (pa == NULL || pb == NULL) {
-        free(pa);
-        free(pb);
+    pos = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
+    rot = malloc(sizeof(double) * 9U * (size_t)b.n_joints);
+    V = malloc(sizeof(sk_vec3_t) * BV_N * (size_t)b.n_frames);
+    if (pos == NULL || rot == NULL || V == NULL) {
+        free(pos);
+        free(rot);
+        free(V);
         bvhr_free(&b);
         snprintf(err, errlen, "out of memory");
         return -1;
     }
-    /* scale: model leg length over the capture's (first frame) */
-    bvhr_positions(&b, 0, pa);
-    legb = (double)(sk_vec3_dist(bvh_pos(pa, J[0], 1.0), bvh_pos(pa, J[2], 1.0)) +
-                    sk_vec3_dist(bvh_pos(pa, J[2], 1.0), bvh_pos(pa, J[4], 1.0)));
+    /* scale: model leg (hip-ankle) over the capture's in its first frame;
+     * the file's units cancel (CMU: 1 unit = 1/0.45 inch) */
+    bvh_vectors(&b, 0, J, 1.0, pos, rot, V);
+    legb = 0.5 * (double)(sk_vec3_dist(V[BV_LHIP], V[BV_LKNEE]) + sk_vec3_dist(V[BV_LKNEE], V[BV_LANK]) +
+                          sk_vec3_dist(V[BV_RHIP], V[BV_RKNEE]) + sk_vec3_dist(V[BV_RKNEE], V[BV_RANK]));
     legm = (double)(sk_vec3_norm(m->seg[h.thigh[0]].end_m) + sk_vec3_norm(m->seg[h.shank[0]].end_m));
     sc = legb > 1e-9 ? legm / legb : 1.0;
+    for (f = 0; f < b.n_frames; f++) {
+        bvh_vectors(&b, f, J, sc, pos, rot, V + f * BV_N);
+    }
+    for (i = 0; i < BV_N; i++) {
+        const double fc = BVH_LOWPASS_HZ;
+        const long st = (long)(sizeof(sk_vec3_t) / sizeof(float)) * BV_N;
+        lowpass_zero_lag(&V[i].x, b.n_frames, st, fc, 1.0 / b.frame_time_s);
+        lowpass_zero_lag(&V[i].y, b.n_frames, st, fc, 1.0 / b.frame_time_s);
+        lowpass_zero_lag(&V[i].z, b.n_frames, st, fc, 1.0 / b.frame_time_s);
+    }
     for (f = 0; f < out->n_frames; f++) {
         double tb = (double)f / out->rate_hz / b.frame_time_s;
         long f0 = (long)floor(tb);
         double w = tb - (double)f0;
-        sk_vec3_t P[21];
+        sk_vec3_t P[BV_N];
         sk_quat_t W[SK_MAX_SEGMENTS];
         sk_pose_t pose;
+        int sd;
         if (f0 >= b.n_frames - 1) { /* hold the last frame past the capture */
             f0 = b.n_frames - 1;
             w = 0.0;
         }
-        bvhr_positions(&b, f0, pa);
-        bvhr_positions(&b, f0 + 1, pb);
-        for (i = 0; i < 21; i++) {
-            sk_vec3_t A = bvh_pos(pa, J[i], sc);
-            sk_vec3_t B = bvh_pos(pb, J[i], sc);
+        for (i = 0; i < BV_N; i++) {
+            sk_vec3_t A = V[f0 * BV_N + i];
+            sk_vec3_t B = V[(f0 + (w > 0.0 ? 1 : 0)) * BV_N + i];
             P[i] = sk_vec3_add(A, sk_vec3_scale(sk_vec3_sub(B, A), (float)w));
         }
         sk_pose_rest(m, &pose);
-        pose.root_m = sk_vec3_scale(sk_vec3_add(P[0], P[1]), 0.5f);
-        W[h.pelvis] = frame_quat(sk_vec3_sub(P[0], P[1]), sk_vec3_sub(P[9], pose.root_m));
+        /* pelvis: the hip line, and up from the capture's hips rotation; the
+         * model's hip joints sit on the pelvis origin's lateral axis */
+        pose.root_m = sk_vec3_scale(sk_vec3_add(P[BV_LHIP], P[BV_RHIP]), 0.5f);
+        W[h.pelvis] = frame_quat(sk_vec3_sub(P[BV_LHIP], P[BV_RHIP]), P[BV_PELVIS_UP]);
         pose.q[h.pelvis] = W[h.pelvis];
-        /* parents come first in the model, so one pass in segment order */
+        /* spine: bones lower back -> chest, chest -> neck (twist from the
+         * shoulder line), neck -> head, head -> head end */
         {
-            uint32_t s;
-            for (s = 1; s < m->n_segments; s++) {
-                int par = (int)m->seg[s].parent;
-                sk_quat_t Wt;
-                int k;
-                int found = -1;
-                for (k = 0; k < nb; k++) {
-                    if (bone_seg[k] == (int)s) {
-                        found = k;
-                    }
-                }
-                if ((int)s == h.thorax) {
-                    Wt = frame_quat(sk_vec3_sub(P[13], P[14]), sk_vec3_sub(P[10], P[9]));
-                } else if (found >= 0) {
-                    sk_vec3_t d0 = sk_quat_rotate(W[par], m->seg[s].end_m);
-                    sk_vec3_t d1 = sk_vec3_sub(P[bone_b[found]], P[bone_a[found]]);
-                    Wt = sk_quat_mul(sk_quat_from_to(d0, d1), W[par]);
-                } else {
-                    Wt = W[par];
-                }
-                pose.q[s] = clamp_q(m, (int)s, sk_quat_mul(sk_quat_conj(W[par]), Wt), &excess);
-                W[s] = sk_quat_mul(W[par], pose.q[s]);
-            }
+            sk_vec3_t lat_h, lat_s, lat_a;
+            (void)sk_vec3_normalize(sk_vec3_sub(P[BV_LHIP], P[BV_RHIP]), &lat_h);
+            (void)sk_vec3_normalize(sk_vec3_sub(P[BV_LSH], P[BV_RSH]), &lat_s);
+            lat_a = sk_vec3_add(lat_h, lat_s);
+            bvh_set_seg(m, h.abdomen, sk_vec3_sub(P[BV_CHEST], P[BV_BACK]), lat_a, ey, &pose, W, &excess);
+            bvh_set_seg(m, h.thorax, sk_vec3_sub(P[BV_NECK], P[BV_CHEST]), lat_s, ey, &pose, W, &excess);
+            bvh_set_seg(m, h.neck, sk_vec3_sub(P[BV_HEAD], P[BV_NECK]), P[BV_NECK_FWD], ex, &pose, W, &excess);
+            bvh_set_seg(m, h.head, sk_vec3_sub(P[BV_HEADEND], P[BV_HEAD]), P[BV_HEAD_FWD], ex, &pose, W,
+                        &excess);
+        }
+        for (sd = 0; sd < 2; sd++) {
+            const int hp = sd == 0 ? BV_LHIP : BV_RHIP, kn = hp + 2, an = hp + 4, to = hp + 6;
+            const int shj = sd == 0 ? BV_LSH : BV_RSH, el = shj + 2, wr = shj + 4;
+            sk_vec3_t r;
+            /* legs: the knee's bending plane fixes the thigh's twist */
+            r = limb_ref(P[hp], P[kn], P[an], P[sd == 0 ? BV_LTH_FWD : BV_RTH_FWD], -1.0f);
+            bvh_set_seg(m, h.thigh[sd], sk_vec3_sub(P[kn], P[hp]), r, ex, &pose, W, &excess);
+            bvh_set_seg(m, h.shank[sd], sk_vec3_sub(P[an], P[kn]), sk_quat_rotate(W[h.thigh[sd]], ey), ey, &pose,
+                        W, &excess);
+            bvh_set_seg(m, h.foot[sd], sk_vec3_sub(P[to], P[an]), sk_quat_rotate(W[h.shank[sd]], ey), ey, &pose,
+                        W, &excess);
+            /* arms: the elbow's bending plane fixes the upper arm's twist */
+            r = limb_ref(P[shj], P[el], P[wr], P[sd == 0 ? BV_LUA_FWD : BV_RUA_FWD], 1.0f);
+            bvh_set_seg(m, h.uarm[sd], sk_vec3_sub(P[el], P[shj]), r, ex, &pose, W, &excess);
+            bvh_set_seg(m, h.farm[sd], sk_vec3_sub(P[wr], P[el]), sk_quat_rotate(W[h.uarm[sd]], ey), ey, &pose, W,
+                        &excess);
+            /* the capture's hand (a 3.7 cm wrist -> finger-base bone from
+             * two markers) is too unreliable to drive the model's 17 cm
+             * hand: its direction swings through the wrist's limits and
+             * past 180 deg; the hand stays in line with the forearm */
+            pose.q[h.hand[sd]] = sk_quat_identity();
+            W[h.hand[sd]] = W[h.farm[sd]];
         }
         out->poses[f] = pose;
     }
-    /* floor: the lowest foot contact over the capture goes to z = 0; centre
-     * the walk in the capture volume */
+    /* floor: the lowest foot contact of the first frame goes to z = 0;
+     * centre the walk in the capture volume */
     for (f = 0; f < out->n_frames; f++) {
-        sk_frames_t fr;
-        int sd, k;
-        (void)sk_fk(m, &out->poses[f], &fr);
-        for (sd = 0; sd < 2; sd++) {
-            sk_vec3_t lc[2];
-            foot_contacts(m, h.foot[sd], lc);
-            for (k = 0; k < 2; k++) {
-                sk_vec3_t c = sk_frames_point(&fr, (uint32_t)h.foot[sd], lc[k]);
-                if ((double)c.z < zmin) {
-                    zmin = (double)c.z;
+        if (f == 0) {
+            sk_frames_t fr;
+            int sd, k;
+            (void)sk_fk(m, &out->poses[f], &fr);
+            for (sd = 0; sd < 2; sd++) {
+                sk_vec3_t lc[2];
+                foot_contacts(m, h.foot[sd], lc);
+                for (k = 0; k < 2; k++) {
+                    sk_vec3_t c = sk_frames_point(&fr, (uint32_t)h.foot[sd], lc[k]);
+                    if ((double)c.z < zmin) {
+                        zmin = (double)c.z;
+                    }
                 }
             }
         }
@@ -1625,8 +1803,9 @@ static int bvh_driven(synth_result_t *out, char *err, size_t errlen)
             out->stance[f * 4 + sd] = (unsigned char)((c0.z < c1.z ? c0.z : c1.z) < 0.02f);
         }
     }
-    free(pa);
-    free(pb);
+    free(pos);
+    free(rot);
+    free(V);
     bvhr_free(&b);
     out->stats.joint_limit_excess_rad = excess;
     return 0;

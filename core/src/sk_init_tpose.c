@@ -3,8 +3,8 @@
  * initialization, made tolerant of the A-pose and arms down).
  *
  * From one frame: the floor and the top of the cloud give the subject's
- * height, the principal horizontal axis of the cloud gives the heading up to
- * its sign. For every hypothesis (heading sign x arm pose x a few scales) the
+ * height; eight headings around the principal horizontal axis of the cloud
+ * and the direction of the feet are the heading candidates. For every hypothesis (heading sign x arm pose x a few scales) the
  * scaled rest model is placed on the cloud and fitted by an ICP loop: each
  * point is attached to its most likely segment at the closest skin point,
  * and the pose solver pulls those skin points onto the points. The
@@ -161,9 +161,12 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
     cov[3] = cov[1];
     cov[8] = 1.0f; /* z is not used: keep the 2-D problem in the top-left block */
     (void)sk_linalg_eig_sym3(cov, ev, evec);
-    /* the horizontal major axis: the larger of the two xy eigenvalues */
-    if (fabsf(evec[8]) > 0.9f) {
-        k = 1U;
+    /* the horizontal major axis: the eigenvector of largest eigenvalue whose
+     * z component is small (the z slot holds a unit placeholder) */
+    for (j = 3U; j > 0U; j--) {
+        if (fabsf(evec[6U + (j - 1U)]) < 0.5f) {
+            k = j - 1U;
+        }
     }
     c->yaw = atan2f(evec[3U + k], evec[k]);
     /* feet point forward: the lowest tenth of the cloud lies ahead of the
@@ -316,9 +319,11 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
                 }
             }
         }
-        h1 = b.yaw;
-        for (k = 0U; k < 2U; k++) {
-            try_hypothesis(t, &c, &b, h1 + fine_yaw[k], b.arm, b.h, b.dz);
+        {
+            float yaw1 = b.yaw;
+            for (k = 0U; k < 2U; k++) {
+                try_hypothesis(t, &c, &b, yaw1 + fine_yaw[k], b.arm, b.h, b.dz);
+            }
         }
         /* polish the winner with a longer ICP */
         t->model = t->iw.best_model;

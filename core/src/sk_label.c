@@ -285,9 +285,9 @@ static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j)
     mk->unseen_frames = 0U;
     mk->pos_m = t->obs[j];
     mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
+    /* a lost marker keeps its offset: the pose, not the marker, is what
+     * drifted while it was away; a new one starts from the candidate's */
     if (old < 0) {
-        /* a lost marker keeps its offset: the pose, not the marker, is what
-         * drifted while it was away */
         mk->seen_frames = 0U;
         sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
         sk_kalman_marker_alts(mk, &t->model);

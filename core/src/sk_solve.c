@@ -30,7 +30,7 @@ void sk_solve_params_default(sk_solve_params_t *p)
     if (p != NULL) {
         p->max_iter = 10U;
         p->w_limit = 0.05f;
-        p->w_prior = 1.0e-4f;
+        p->w_prior = 1.0e-3f;
         p->w_prior_free = 1.0e-2f;
         p->w_prior_root = 1.0e-4f;
         p->huber_m = 0.02f;

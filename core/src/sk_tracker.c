@@ -24,9 +24,9 @@ static void params_fill(sk_params_t *p)
     p->dup_m = 0.0005f;
     p->new_marker_s = 0.5f;
     p->reacquire_m = 0.15f;
-    p->lik_min = 0.3f;
     p->lik_init_min = 0.005f;
     p->lost_frames = 10U;
+    p->vel_alpha = 0.3f;
     p->lost_min_fraction = 0.25f;
     p->lost_cost_m = 0.04f;
     p->kf_fast_q = 2.5e-5f;   /* (5 mm)^2 per s */
@@ -57,8 +57,8 @@ static bool params_ok(const sk_params_t *p)
            (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->shift_max_m >= 0.0f) &&
            (p->shift_max_m < 100.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
            (p->gate_skel_wide_m < 10.0f) &&
-           (p->outlier_m > 0.0f) && (p->swap_near_m >= 0.0f) && (p->innov_max_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->reacquire_m >= 0.0f) && (p->reacquire_m < 10.0f) && (p->lik_min >= 0.0f) &&
-           (p->lik_min <= 1.0f) && (p->lik_init_min >= 0.0f) && (p->lik_init_min <= p->lik_min) && (p->lost_frames >= 1U) && (p->lost_min_fraction >= 0.0f) &&
+           (p->outlier_m > 0.0f) && (p->swap_near_m >= 0.0f) && (p->innov_max_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->reacquire_m >= 0.0f) && (p->reacquire_m < 10.0f) && 
+           (p->lik_init_min >= 0.0f) && (p->lik_init_min <= 1.0f) && (p->lost_frames >= 1U) && (p->vel_alpha > 0.0f) && (p->vel_alpha <= 1.0f) && (p->lost_min_fraction >= 0.0f) &&
            (p->lost_cost_m > 0.0f) && (p->kf_fast_q >= 0.0f) && (p->kf_fast_r > 0.0f) && (p->kf_slow_q >= 0.0f) &&
            (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
            (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
@@ -214,6 +214,7 @@ static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
         t->cand[j].active = 0U;
     }
     t->initialized = 1U;
+    t->have_vel = false;
     t->bad_run = 0U;
     t->lambda_count = 0U;
     t->lambda_pos = 0U;
@@ -293,7 +294,8 @@ static void update_markers(sk_tracker_t *t)
         if (o >= 0) {
             sk_vec3_t z = t->obs[o];
             if ((mk->seen_last != 0U) && (t->dt_s > 0.0f)) {
-                sk_vec3_t v = sk_vec3_scale(sk_vec3_sub(z, mk->pos_m), 1.0f / t->dt_s);
+                /* a jump of the whole cloud is not the marker's velocity */
+                sk_vec3_t v = sk_vec3_scale(sk_vec3_sub(z, sk_vec3_add(mk->pos_m, t->frame_shift)), 1.0f / t->dt_s);
                 mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 0.3f), sk_vec3_scale(v, 0.7f));
             } else {
                 mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
@@ -422,6 +424,75 @@ static void result_clear(sk_result_t *out, int64_t t_us, uint32_t n_obs)
     out->n_markers = 0U;
 }
 
+/* Prediction of this frame's pose (t->pose = C_{t-1}) with the smoothed
+ * velocities of the root and of every local rotation: the solver's start and
+ * the pose its temporal prior pulls toward, so the prior smooths measurement
+ * noise without lagging behind smooth motion. */
+static void predict_pose(sk_tracker_t *t)
+{
+    t->pose_pred = t->pose;
+    if (t->have_vel) {
+        uint32_t s;
+        t->pose_pred.root_m = sk_vec3_add(t->pose.root_m, sk_vec3_scale(t->vel_root_mps, t->dt_s));
+        for (s = 0U; s < t->model.n_segments; s++) {
+            sk_quat_t d = sk_quat_from_rotvec(sk_vec3_scale(t->vel_rot_rps[s], t->dt_s));
+            (void)sk_quat_normalize(sk_quat_mul(d, t->pose.q[s]), &t->pose_pred.q[s]);
+        }
+    }
+}
+
+/* Segments no labeled marker depends on are held where they were, not
+ * extrapolated: nothing would stop them drifting at their old velocity. */
+static void hold_free_segments(sk_tracker_t *t, uint32_t n_tg)
+{
+    uint8_t dep[SK_MAX_SEGMENTS];
+    uint32_t k;
+    uint32_t s;
+    for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+        dep[s] = 0U;
+    }
+    for (k = 0U; k < n_tg; k++) {
+        uint32_t a = t->tg[k].segment;
+        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+            dep[a] = 1U;
+            if ((a == 0U) || (t->model.seg[a].parent < 0)) {
+                break;
+            }
+            a = (uint32_t)t->model.seg[a].parent;
+        }
+    }
+    for (s = 0U; s < t->model.n_segments; s++) {
+        if (dep[s] == 0U) {
+            t->pose_pred.q[s] = t->pose_prev.q[s];
+        }
+    }
+}
+
+/* Update the smoothed velocities from the solved pose and the previous one. */
+static void update_velocity(sk_tracker_t *t, bool ok)
+{
+    uint32_t s;
+    float a = t->params.vel_alpha;
+    if (ok && (t->dt_s > 0.0f) && (t->dt_s < 0.1f)) {
+        float inv = 1.0f / t->dt_s;
+        sk_vec3_t vr = sk_vec3_scale(sk_vec3_sub(t->pose.root_m, t->pose_prev.root_m), inv);
+        float b = t->have_vel ? a : 1.0f;
+        t->vel_root_mps = sk_vec3_add(sk_vec3_scale(t->vel_root_mps, 1.0f - b), sk_vec3_scale(vr, b));
+        for (s = 0U; s < t->model.n_segments; s++) {
+            sk_vec3_t w = sk_vec3_scale(
+                sk_quat_to_rotvec(sk_quat_mul(t->pose.q[s], sk_quat_conj(t->pose_prev.q[s]))), inv);
+            t->vel_rot_rps[s] = sk_vec3_add(sk_vec3_scale(t->vel_rot_rps[s], 1.0f - b), sk_vec3_scale(w, b));
+        }
+        t->have_vel = true;
+    } else {
+        t->have_vel = false;
+        t->vel_root_mps = sk_vec3(0.0f, 0.0f, 0.0f);
+        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+            t->vel_rot_rps[s] = sk_vec3(0.0f, 0.0f, 0.0f);
+        }
+    }
+}
+
 static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
 {
     sk_solve_info_t info;
@@ -434,6 +505,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     float rms = 0.0f;
     bool bad;
     bool pose_ok = true;
+    predict_pose(t);
     t->pose_prev = t->pose;
     for (m = 0U; m < t->n_markers; m++) {
         t->marker_obs[m] = -1;
@@ -441,22 +513,26 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     }
     /* 1. labeling from the previous frame, then the skeleton */
     shift = sk_label_stage_pred(t);
+    t->frame_shift = shift;
     if (sk_vec3_norm2(shift) > 0.0f) {
         /* the subject jumped: start the solve from the shifted pose */
         t->pose.root_m = sk_vec3_add(t->pose.root_m, shift);
         t->pose_prev.root_m = t->pose.root_m;
+        t->pose_pred = t->pose;
         (void)sk_fk(&t->model, &t->pose, &t->frames);
     }
     (void)sk_label_swap_check(t);
     n_tg = collect_targets(t);
-    st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+    hold_free_segments(t, n_tg);
+    t->pose = t->pose_pred;
+    st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     if (sk_label_stage_skeleton(t) > 0U) {
         n_tg = collect_targets(t);
-        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     }
     if (drop_outliers(t) > 0U) {
         n_tg = collect_targets(t);
-        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_prev, &info);
+        st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     }
     if (st == SK_E_NOCONV) {
         t->count.solver_noconv++;
@@ -484,6 +560,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     if (!bad && (t->cost_level > 0.0f) && (rms > 0.015f) && (rms > (8.0f * t->cost_level))) {
         bad = true;
     }
+    update_velocity(t, !bad);
     if (bad) {
         t->bad_run++;
         t->count.bad_frames++;

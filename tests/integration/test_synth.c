@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bvh_read.h"
 #include "rec.h"
 #include "synth.h"
 #include "test_data.h"
@@ -338,6 +339,173 @@ static void test_walk_feet_planted(void **state)
     synth_result_free(&r);
 }
 
+/* BVH retargeting (--motion-bvh): CMU 131_01 ("start, walk, stop", 120 Hz,
+ * Y-up) drives the human model. Generated at the capture's rate so that
+ * frames coincide; the model's thigh, shank, upper-arm and forearm
+ * directions are compared with the capture's bones (converted to Z-up the
+ * same way: x forward = file z, y left = file x, z up = file y). Bounds:
+ * mean angle <= 10 deg per bone over the file; the continuity bounds of
+ * test_continuity (joints 10 m/s, pelvis 3 m/s and 30 m/s^2), except the two
+ * toe tips, which may reach 1.1 x the capture's own toe-tip speed (the file
+ * has a kick at ~10.4 m/s near frame 725). The capture's
+ * jitter (raw pelvis accelerations up to 50 m/s^2) is what the generator's
+ * 8 Hz zero-lag low-pass removes; the directions are compared with the raw
+ * file, so they include that smoothing. */
+static void test_bvh_retarget(void **state)
+{
+    static const char *const jm[6][2] = {{"l_hip", "l_knee"},      {"l_knee", "l_ankle"},
+                                         {"l_shoulder", "l_elbow"}, {"l_elbow", "l_wrist"},
+                                         {"r_hip", "r_knee"},      {"r_knee", "r_ankle"}};
+    static const char *const jb[6][2] = {{"LeftHip", "LeftKnee"},          {"LeftKnee", "LeftAnkle"},
+                                         {"LeftShoulder", "LeftElbow"},    {"LeftElbow", "LeftWrist"},
+                                         {"RightHip", "RightKnee"},        {"RightKnee", "RightAnkle"}};
+    static const char *const bone_name[6] = {"l thigh", "l shank", "l upper arm", "l forearm", "r thigh",
+                                             "r shank"};
+    char path[SYNTH_PATH_LEN];
+    char err[256];
+    synth_params_t p;
+    synth_result_t r;
+    bvhr_t b;
+    double *pos;
+    double sum[6] = {0, 0, 0, 0, 0, 0}, worst_mean = 0.0;
+    double worst_j = 0.0, worst_p = 0.0, worst_a = 0.0;
+    int worst_jn = 0;
+    long worst_jf = 0;
+    double worst_t = 0.0, toe_cap = 0.0;
+    int32_t toe_m[2];
+    int im[6][2], ib[6][2];
+    int32_t pel;
+    long f, n;
+    int k, e;
+    sk_vec3_t prev[SK_MAX_JOINTS], pprev[SK_MAX_JOINTS], cur[SK_MAX_JOINTS];
+    (void)state;
+    if (td_path(path, sizeof path, "bvh/131_01.bvh") == NULL) {
+        skip();
+    }
+    assert_int_equal(bvhr_read(path, &b, err, sizeof err), 0);
+    synth_params_default(&p, "human");
+    snprintf(p.motion_bvh, sizeof p.motion_bvh, "%s", path);
+    p.rate_hz = 1.0 / b.frame_time_s;
+    p.seconds = (double)b.n_frames * b.frame_time_s;
+    p.seed = 3U;
+    p.cameras = 0;
+    /* a subject of the capture's size (hip-ankle 14.2 file units x 0.0254/0.45
+     * = 0.80 m = 0.491 H): retargeting keeps the timing, so a taller subject
+     * moves proportionally faster (the capture's kick near frame 726 takes
+     * the right toe to 9.6 m/s) */
+    p.height_m = 1.63;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    pos = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
+    assert_non_null(pos);
+    for (k = 0; k < 6; k++) {
+        for (e = 0; e < 2; e++) {
+            im[k][e] = (int)sk_model_find_joint(&r.model, jm[k][e]);
+            ib[k][e] = bvhr_find(&b, jb[k][e]);
+            assert_true(im[k][e] >= 0 && ib[k][e] >= 0);
+        }
+    }
+    pel = sk_model_find_joint(&r.model, "pelvis");
+    n = r.n_frames < b.n_frames ? r.n_frames : b.n_frames;
+    /* the capture's own toe-tip speed, in model units (leg-length ratio) */
+    {
+        double *pp = malloc(sizeof(double) * 3U * (size_t)b.n_joints);
+        int tb[2], hb[3];
+        double legb, legm, sc;
+        assert_non_null(pp);
+        tb[0] = bvhr_find(&b, "LeftToe_End");
+        tb[1] = bvhr_find(&b, "RightToe_End");
+        hb[0] = bvhr_find(&b, "LeftHip");
+        hb[1] = bvhr_find(&b, "LeftKnee");
+        hb[2] = bvhr_find(&b, "LeftAnkle");
+        assert_true(tb[0] >= 0 && tb[1] >= 0 && hb[0] >= 0 && hb[1] >= 0 && hb[2] >= 0);
+        bvhr_positions(&b, 0, pos);
+        legb = 0.0;
+        for (e = 0; e < 2; e++) {
+            double dd = 0.0;
+            int c;
+            for (c = 0; c < 3; c++) {
+                double u = pos[3 * hb[e + 1] + c] - pos[3 * hb[e] + c];
+                dd += u * u;
+            }
+            legb += sqrt(dd);
+        }
+        legm = (double)(sk_vec3_norm(r.model.seg[sk_model_find_segment(&r.model, "l_thigh")].end_m) +
+                        sk_vec3_norm(r.model.seg[sk_model_find_segment(&r.model, "l_shank")].end_m));
+        sc = legm / legb;
+        for (f = 1; f < b.n_frames; f++) {
+            bvhr_positions(&b, f - 1, pp);
+            bvhr_positions(&b, f, pos);
+            for (e = 0; e < 2; e++) {
+                double dd = 0.0;
+                int c;
+                for (c = 0; c < 3; c++) {
+                    double u = pos[3 * tb[e] + c] - pp[3 * tb[e] + c];
+                    dd += u * u;
+                }
+                dd = sqrt(dd) * sc / b.frame_time_s;
+                toe_cap = dd > toe_cap ? dd : toe_cap;
+            }
+        }
+        free(pp);
+        toe_m[0] = sk_model_find_joint(&r.model, "l_toe");
+        toe_m[1] = sk_model_find_joint(&r.model, "r_toe");
+    }
+    for (f = 0; f < n; f++) {
+        sk_frames_t fr;
+        const double dt = 1.0 / r.rate_hz;
+        (void)sk_fk(&r.model, &r.poses[f], &fr);
+        (void)sk_fk_joints(&r.model, &fr, cur);
+        bvhr_positions(&b, f, pos);
+        for (k = 0; k < 6; k++) {
+            const double *a = pos + 3 * ib[k][0], *c = pos + 3 * ib[k][1];
+            sk_vec3_t db = sk_vec3((float)(c[2] - a[2]), (float)(c[0] - a[0]), (float)(c[1] - a[1]));
+            sk_vec3_t dm = sk_vec3_sub(cur[im[k][1]], cur[im[k][0]]);
+            double cs = (double)sk_vec3_dot(db, dm) / ((double)sk_vec3_norm(db) * (double)sk_vec3_norm(dm) + 1e-12);
+            sum[k] += acos(cs > 1.0 ? 1.0 : (cs < -1.0 ? -1.0 : cs)) * 180.0 / 3.14159265358979;
+        }
+        if (f > 0) {
+            uint32_t j;
+            for (j = 0; j < r.model.n_joints; j++) {
+                double d = (double)sk_vec3_dist(cur[j], prev[j]) / dt;
+                if ((int32_t)j == pel) {
+                    worst_p = d > worst_p ? d : worst_p;
+                } else if ((int32_t)j == toe_m[0] || (int32_t)j == toe_m[1]) {
+                    worst_t = d > worst_t ? d : worst_t;
+                } else if (d > worst_j) {
+                    worst_j = d;
+                    worst_jn = (int)j;
+                    worst_jf = f;
+                }
+            }
+        }
+        if (f > 1) {
+            sk_vec3_t a = sk_vec3_add(sk_vec3_sub(cur[pel], sk_vec3_scale(prev[pel], 2.0f)), pprev[pel]);
+            double an = (double)sk_vec3_norm(a) / (dt * dt);
+            worst_a = an > worst_a ? an : worst_a;
+        }
+        memcpy(pprev, prev, sizeof prev);
+        memcpy(prev, cur, sizeof cur);
+    }
+    for (k = 0; k < 6; k++) {
+        sum[k] /= (double)n;
+        print_message("bvh retarget: %s mean direction error %.2f deg\n", bone_name[k], sum[k]);
+        worst_mean = sum[k] > worst_mean ? sum[k] : worst_mean;
+    }
+    print_message("bvh retarget: max joint %.2f m/s (%s, frame %ld), pelvis %.2f m/s, pelvis acc %.1f m/s^2, "
+                  "limit excess %.3f rad\n",
+                  worst_j, r.model.joint[worst_jn].name, worst_jf, worst_p, worst_a, r.stats.joint_limit_excess_rad);
+    print_message("bvh retarget: toes %.2f m/s (the capture's toe tips reach %.2f m/s in a kick; bound max(10, 1.1 x))\n",
+                  worst_t, toe_cap);
+    assert_true(worst_mean <= 10.0);
+    assert_true(worst_j <= 10.0);
+    assert_true(worst_t <= (toe_cap * 1.1 > 10.0 ? toe_cap * 1.1 : 10.0));
+    assert_true(worst_p <= 3.0);
+    assert_true(worst_a <= 30.0);
+    free(pos);
+    bvhr_free(&b);
+    synth_result_free(&r);
+}
+
 static void test_bad_options(void **state)
 {
     synth_params_t p;
@@ -413,6 +581,7 @@ int main(void)
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),          cmocka_unit_test(test_walk_feet_planted),
+        cmocka_unit_test(test_bvh_retarget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

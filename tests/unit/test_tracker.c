@@ -299,7 +299,7 @@ static void test_init_validation(void **state)
             case 3: q.gate_skel_m = -1.0f; break;
             case 4: q.outlier_m = NAN; break;
             case 5: q.dup_m = -0.001f; break;
-            case 6: q.lik_min = 1.5f; break;
+            case 6: q.lik_init_min = 1.5f; break;
             case 7: q.lost_frames = 0U; break;
             case 8: q.kf_fast_r = 0.0f; break;
             case 9: q.kf_slow_q = NAN; break;
@@ -310,7 +310,7 @@ static void test_init_validation(void **state)
             case 14: q.solve.max_iter = 0U; break;
             case 15: q.gate_speed_k = -0.5f; break;
             case 16: q.gate_skel_wide_m = 0.5f * q.gate_skel_m; break; /* narrower than the narrow gate */
-            case 17: q.lik_init_min = q.lik_min + 0.1f; break;        /* above the tracking floor */
+            case 17: q.vel_alpha = 0.0f; break;                       /* no velocity smoothing at all */
             default: q.solve.max_iter = SK_SOLVE_MAX_ITER + 1U; break;
             }
             if (sk_tracker_init(&T, &q, sk_model_human()) != SK_E_ARG) {

@@ -91,9 +91,10 @@ typedef struct {
     float dup_m;             /* points closer than this are duplicates */
     float new_marker_s;      /* a point must persist this long to become a marker */
     float reacquire_m;       /* such a point this close to a lost marker's prediction is that marker */
-    float lik_min;           /* segment likelihood at or above which a point is on the body */
-    float lik_init_min;      /* lower bound at initialization and for rigidly riding new points */
+    float lik_init_min;      /* segment likelihood at or above which a point is on the body
+                                (at initialization, and for points that ride a segment) */
     uint32_t lost_frames;    /* bad frames in a row that make a lost track */
+    float vel_alpha;         /* smoothing of the pose velocities behind the temporal prior */
     float lost_min_fraction; /* labeled share of markers below which a frame is bad */
     float lost_cost_m;       /* RMS residual per labeled marker above which a frame is bad */
     float kf_fast_q;         /* process noise of R_t, m^2/s */
@@ -201,8 +202,13 @@ typedef struct {
     bool have_time;
     int64_t t_prev_us;
     float dt_s;
+    sk_vec3_t frame_shift;       /* common jump of the cloud stage 1 followed this frame */
     sk_pose_t pose;              /* C_t */
-    sk_pose_t pose_prev;         /* C_{t-1} */
+    sk_pose_t pose_prev;         /* C_{t-1} while solving C_t */
+    sk_pose_t pose_pred;         /* constant-velocity prediction of C_t */
+    bool have_vel;               /* the velocities below are valid */
+    sk_vec3_t vel_root_mps;      /* smoothed root velocity */
+    sk_vec3_t vel_rot_rps[SK_MAX_SEGMENTS]; /* smoothed local angular velocities */
     sk_frames_t frames;          /* FK of pose */
     uint32_t n_markers;
     sk_marker_t marker[SK_MAX_MARKERS];
