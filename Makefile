@@ -40,7 +40,7 @@ SUPPORT_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(SUPPORT_SRC))
 TEST_BIN  := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC)) \
              $(patsubst tests/integration/%.c,$(BUILD)/tests/%,$(INTEG_SRC))
 
-.PHONY: all test check demo clean cmocka tests-build bench
+.PHONY: all test check demo clean cmocka tests-build bench eval
 all: $(BUILD)/skeltrack $(CORE_LIB)
 
 $(BUILD)/core/%.o: core/src/%.c $(wildcard core/include/skeltrack/*.h)
@@ -98,6 +98,9 @@ check: cmocka
 
 demo: all
 	@BUILD=$(BUILD) sh tools/demo.sh
+
+eval: all
+	@BUILD=$(BUILD) SKELTRACK_DATA=$(DATA) sh tools/eval.sh
 
 bench: all
 	@BUILD=$(BUILD) sh tools/bench.sh

@@ -202,6 +202,13 @@ static void write_report(const char *path, const track_opts_t *o, const track_su
     json_int(&j, "new_markers", s->counters.new_markers);
     json_int(&j, "segment_changes", s->counters.segment_changes);
     json_int(&j, "outliers_dropped", s->counters.outliers_dropped);
+    json_int(&j, "swaps_fixed", s->counters.swaps_fixed);
+    json_int(&j, "reacquired", s->counters.reacquired);
+    json_int(&j, "innovations_rejected", s->counters.innovations_rejected);
+    json_int(&j, "cloud_shifts_followed", s->counters.shifts);
+    json_int(&j, "capacity_frames", s->counters.capacity_frames);
+    json_int(&j, "time_frames", s->counters.time_frames);
+    json_int(&j, "empty_frames", s->counters.empty_frames);
     json_int(&j, "solver_capped", s->counters.solver_noconv);
     json_obj_end(&j);
     json_obj_end(&j);
@@ -303,9 +310,10 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     prm.update = o->update != 0;
     prm.height_m = (float)o->height_m;
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
-    else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;
-    else if (strcmp(o->init, "posedb") == 0) prm.init_method = SK_INIT_POSEDB;
-    else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;
+    else if (strcmp(o->init, "kmeans") == 0 || strcmp(o->init, "posedb") == 0) {
+        snprintf(err, errlen, "--init %s: this start is not built yet (use tpose or oracle)", o->init);
+        goto done;
+    } else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;
     else {
         snprintf(err, errlen, "unknown --init '%s' (tpose, kmeans, posedb or oracle)", o->init);
         goto done;
@@ -408,7 +416,8 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
             }
         }
         if (st == SK_E_LOST) s->lost_events++;
-        if (have_truth && res->pose_valid && f < truth.n_frames && (double)f / rec.rate_hz >= 1.0) {
+        if (have_truth && res->pose_valid && f < truth.n_frames && s->init_frame >= 0 &&
+            (double)(f - s->init_frame) / rec.rate_hz >= 1.0) {
             double e = 0.0, he = 0.0;
             int ne = 0, nh = 0;
             for (i = 0; i < (int)model->n_joints; i++) {

@@ -1,0 +1,92 @@
+#!/bin/sh
+# make eval: the tracking figures of docs/results.md, measured by the
+# project's own commands on recordings nobody tuned on: synthetic seeds
+# 4001.. are used for evaluation only (tuning used others), and the real
+# recordings of ../shared/data. Writes build/eval/*.json and the eval
+# section of docs/results.md. Reports; never fails on a figure.
+set -eu
+B=${BUILD:-build}
+S="$B/skeltrack"
+DATA=${SKELTRACK_DATA:-../shared/data}
+E="$B/eval"
+mkdir -p "$E"
+num() { # num FILE KEY -> value of "KEY: value" from a track summary
+    sed -n "s/^$2: //p" "$1" | head -n 1
+}
+row_synth() { # name model motion seconds seed init [extra track args]
+    name=$1; model=$2; motion=$3; secs=$4; seed=$5; init=$6; shift 6
+    "$S" synth --model "$model" --motion "$motion" --seconds "$secs" --seed "$seed" \
+        --out "$E/$name.c3d" --truth "$E/$name.csv" --sidecar "$E/$name.side.json" >/dev/null 2>&1
+    "$S" track --model "$model" --init "$init" --in "$E/$name.c3d" --truth "$E/$name.csv" \
+        --report "$E/$name.json" "$@" > "$E/$name.txt"
+    hoof=$(num "$E/$name.txt" hoof_error_mean_m); [ -n "$hoof" ] || hoof="-"
+    echo "| $name | $model $motion ${secs}s seed $seed | $init | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | $hoof | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
+}
+{
+echo "### Synthetic recordings (generator defaults: 5 % occlusion, 0.5 ghosts/frame, 0.5 mm noise, wobble, coat shift)"
+echo
+echo "Command per row: \`skeltrack synth --model M --motion MOTION --seconds S --seed N --out R.c3d --truth T.csv\`, then"
+echo "\`skeltrack track --model M --init INIT --in R.c3d --truth T.csv --report R.json\`. Joint errors count from one second after the start."
+echo
+echo "| case | recording | init | labeling acc. | labeled | swaps | mean joint err (m) | mean hoof err (m) | lost | lambda_50 mean (m^2) | mean joint accel (m/s^2) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
+row_synth human_mixed_5min human mixed 300 4001 tpose
+row_synth human_walk human walk 60 4002 tpose
+row_synth human_walk_oracle human walk 60 4002 oracle
+row_synth sheep_mixed sheep mixed 60 4003 oracle
+row_synth sheep_walk sheep walk 60 4004 oracle
+row_synth sheep_trot sheep trot 60 4005 oracle
+row_synth sheep_graze sheep graze 60 4006 oracle
+echo
+echo "### The update step against --no-update (same recordings)"
+echo
+echo "| recording | start | lambda_50 mean, update / no-update | ratio | mean joint accel (m/s^2), update / no-update | ratio | labeling acc. update / no-update |"
+echo "|---|---|---|---|---|---|---|"
+for c in "human walk 60 4002 tpose" "human mixed 300 4001 tpose" "human walk 60 4002 oracle" "sheep walk 60 4004 oracle" "sheep mixed 60 4003 oracle"; do
+    set -- $c
+    n="upd_$1_$2_$3"
+    [ -f "$E/${n}.c3d" ] || "$S" synth --model "$1" --motion "$2" --seconds "$3" --seed "$4" --out "$E/$n.c3d" --truth "$E/$n.csv" --sidecar "$E/$n.side.json" >/dev/null 2>&1
+    "$S" track --model "$1" --init "$5" --in "$E/$n.c3d" --truth "$E/$n.csv" > "$E/$n.on.txt"
+    "$S" track --model "$1" --init "$5" --in "$E/$n.c3d" --truth "$E/$n.csv" --no-update > "$E/$n.off.txt"
+    l1=$(num "$E/$n.on.txt" lambda50_mean); l0=$(num "$E/$n.off.txt" lambda50_mean)
+    a1=$(num "$E/$n.on.txt" joint_accel_mean_mps2); a0=$(num "$E/$n.off.txt" joint_accel_mean_mps2)
+    echo "| $1 $2 ${3}s seed $4 | $5 | $l1 / $l0 | $(awk -v a="$l1" -v b="$l0" 'BEGIN{printf "%.3f", a/b}') | $a1 / $a0 | $(awk -v a="$a1" -v b="$a0" 'BEGIN{printf "%.3f", a/b}') | $(num "$E/$n.on.txt" labeling_accuracy) / $(num "$E/$n.off.txt" labeling_accuracy) |"
+done
+echo
+echo "### Real recordings (../shared/data), labels dropped and every frame shuffled"
+echo
+echo "Command per row: \`skeltrack track --model human --init tpose --in FILE --report R.json\` (the mouse: \`--model models/mouse.model --in-extra ..._unidentified.trc\`)."
+echo "A recording whose subject does not start standing waits for a start the standing method accepts (init frame -1: none)."
+echo
+echo "| file | markers | frames | init frame | labeling acc. | labeled | swaps | lost | step p50 (us) |"
+echo "|---|---|---|---|---|---|---|---|---|"
+if [ -d "$DATA" ]; then
+    for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
+        [ -f "$f" ] || continue
+        b=$(basename "$f")
+        if "$S" track --model human --init tpose --in "$f" --report "$E/real_$b.json" > "$E/real_$b.txt" 2> "$E/real_$b.err"; then
+            mk=$("$S" info "$f" | sed -n 's/^markers: //p')
+            echo "| $b | $mk | $(num "$E/real_$b.txt" frames) | $(num "$E/real_$b.txt" init_frame) | $(num "$E/real_$b.txt" labeling_accuracy) | $(num "$E/real_$b.txt" labeled_fraction) | $(num "$E/real_$b.txt" swaps) | $(num "$E/real_$b.txt" lost_events) | $(num "$E/real_$b.txt" step_p50_us) |"
+        else
+            echo "| $b | | | failed: $(head -n 1 "$E/real_$b.err") | | | | | |"
+        fi
+    done
+    m="$DATA/mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_labeled.trc"
+    if [ -f "$m" ]; then
+        "$S" track --model models/mouse.model --init tpose --in "$m" --in-extra "$DATA/mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_unidentified.trc" \
+            --report "$E/real_mouse.json" > "$E/real_mouse.txt" 2>&1 || true
+        echo "| mouse labeled + unidentified clutter | 11 | $(num "$E/real_mouse.txt" frames) | $(num "$E/real_mouse.txt" init_frame) | $(num "$E/real_mouse.txt" labeling_accuracy) | $(num "$E/real_mouse.txt" labeled_fraction) | $(num "$E/real_mouse.txt" swaps) | $(num "$E/real_mouse.txt" lost_events) | $(num "$E/real_mouse.txt" step_p50_us) |"
+    fi
+else
+    echo "| (../shared/data absent: skipped) | | | | | | | | |"
+fi
+} > "$E/section.md"
+cat "$E/section.md"
+if [ -f docs/results.md ] && grep -q '<!-- eval:begin -->' docs/results.md; then
+    awk -v sec="$E/section.md" '
+        /<!-- eval:begin -->/ { print; while ((getline line < sec) > 0) print line; skip = 1; next }
+        /<!-- eval:end -->/ { skip = 0 }
+        !skip { print }' docs/results.md > "$E/results.md.new"
+    mv "$E/results.md.new" docs/results.md
+    echo "eval: docs/results.md updated"
+fi
