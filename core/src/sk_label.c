@@ -241,22 +241,34 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
 }
 
 /* The unlabeled existing marker whose skeleton-predicted position is nearest
- * to z, within reacquire_m; -1 when there is none. A point that rides the
- * body where a lost marker should be is that marker coming back. */
+ * to z, within reacquire_m; -1 when there is none, -2 when a second lost
+ * marker is about as near (ambiguous). A point that rides the body where a
+ * lost marker should be is that marker coming back. */
 static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
 {
     int32_t best = -1;
-    float bd = t->params.reacquire_m * t->params.reacquire_m;
+    float r2 = t->params.reacquire_m * t->params.reacquire_m;
+    float bd = r2;
+    float second = r2;
     uint32_t m;
     for (m = 0U; m < t->n_markers; m++) {
         const sk_marker_t *mk = &t->marker[m];
         if ((mk->active != 0U) && (t->marker_obs[m] < 0) && (mk->unseen_frames > 0U)) {
             float d2 = sk_vec3_dist2(z, sk_frames_point(&t->frames, mk->segment, mk->off_m));
             if (d2 < bd) {
+                second = bd;
                 bd = d2;
                 best = (int32_t)m;
+            } else if (d2 < second) {
+                second = d2;
+            } else {
+                /* further */
             }
         }
+    }
+    /* two lost markers about as near: do not guess which one it is */
+    if ((best >= 0) && !(bd < (0.5f * second))) {
+        best = -2;
     }
     return best;
 }
@@ -337,6 +349,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                         c->active = 0U;
                     } else if ((age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
                                (c->local_spread < (0.01f * 0.01f)) &&
+                               (lost_marker_near(t, z) != -2) &&
                                ((t->n_markers < SK_MAX_MARKERS) || (lost_marker_near(t, z) >= 0))) {
                         promote(t, c, j);
                     } else {

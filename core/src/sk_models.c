@@ -117,7 +117,7 @@ static const sk_model_t sheep_model = {
         [2] = SEG("thoracic", 1, V(0.22f, 0.0f, 0.01f), V(0.32f, 0.0f, 0.02f), 0.14f,
             LIM_L(-10.0f, 10.0f, -12.0f, 12.0f, -15.0f, 15.0f), (uint8_t)SK_ROLE_TRUNK, 0, 0U),
         [3] = SEG("neck", 2, V(0.32f, 0.0f, 0.02f), V(0.14f, 0.0f, 0.20f), 0.06f,
-            LIM_L(-25.0f, 25.0f, -40.0f, 110.0f, -50.0f, 50.0f), (uint8_t)SK_ROLE_NECK, 0, 0U),
+            LIM_L(-25.0f, 25.0f, -40.0f, 130.0f, -50.0f, 50.0f), (uint8_t)SK_ROLE_NECK, 0, 0U),
         [4] = SEG("head", 3, V(0.14f, 0.0f, 0.20f), V(0.20f, 0.0f, -0.10f), 0.06f,
             LIM_L(-30.0f, 30.0f, -40.0f, 70.0f, -35.0f, 35.0f), (uint8_t)SK_ROLE_HEAD, 0, 0U),
         [5] = SEG("lf_upper", 2, V(0.24f, 0.09f, -0.07f), V(-0.05f, 0.0f, -0.15f), 0.05f,
