@@ -24,6 +24,15 @@
 #define BARN_HY 1.5
 #define GRAV 9.81
 
+/* Grazing: nose-down trunk pitch (rad) at the root, lumbar and thoracic
+ * joints (the spine limits are 15 and 12 deg), and the muzzle height the
+ * head holds (m, for the 0.70 m reference ewe). */
+#define GRAZE_PITCH_ROOT 0.08
+#define GRAZE_PITCH_LUMBAR 0.10
+#define GRAZE_PITCH_THORACIC 0.10
+#define GRAZE_MUZZLE_M 0.025
+#define GRAZE_CARPUS 0.35 /* preferred carpal flexion of the fore cannons, rad */
+
 /* ---- small helpers ------------------------------------------------------ */
 
 static double wrap_pi(double a)
@@ -346,6 +355,27 @@ static void leg_ik(const sk_model_t *m, leg_t *L, const sk_frames_t *fr, sk_vec3
     pose->q[L->foot] = qf;
 }
 
+#define HEAD_SCAN 40
+
+/* Muzzle height in the rest stance with the grazing trunk pitch and the
+ * given neck and head pitches. */
+static double graze_muzzle_z(const sk_model_t *m, int pelvis, int lumbar, int thoracic, int neck, int head, int hj,
+                             double neck_pitch, double head_pitch)
+{
+    sk_vec3_t js[SK_MAX_JOINTS];
+    sk_pose_t p2;
+    sk_frames_t f2;
+    sk_pose_rest(m, &p2);
+    p2.q[pelvis] = qaxis(1, GRAZE_PITCH_ROOT);
+    p2.q[lumbar] = rv_q(m, lumbar, 0.0, GRAZE_PITCH_LUMBAR, 0.0, NULL);
+    p2.q[thoracic] = rv_q(m, thoracic, 0.0, GRAZE_PITCH_THORACIC, 0.0, NULL);
+    p2.q[neck] = rv_q(m, neck, 0.0, neck_pitch, 0.0, NULL);
+    p2.q[head] = rv_q(m, head, 0.0, head_pitch, 0.0, NULL);
+    (void)sk_fk(m, &p2, &f2);
+    (void)sk_fk_joints(m, &f2, js);
+    return (double)js[hj].z;
+}
+
 static int find_seg(const sk_model_t *m, const char *name, char *err, size_t errlen)
 {
     int32_t s = sk_model_find_segment(m, name);
@@ -373,6 +403,10 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
     sk_frames_t fr;
     gait_t gaits[2];
     double graze_neck = 0.0, graze_head = 0.0;
+    double gw = 0.0;        /* grazing weight 0..1 (low-passed) */
+    double graze_c = 0.0;   /* head pitch correction holding the muzzle down */
+    double graze_head_max = 0.0; /* head pitch of the lowest muzzle */
+    int hj_muzzle;
     double x, y, heading, v = 0.0, yaw_rate = 0.0, phase = 0.0;
     double wx, wy;
     double neck_p = 0.0, head_p = 0.0, drop = 0.0, drop_s = 0.0;
@@ -382,6 +416,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
     lpn_t n_look = {0.0, 0.0}, n_sway = {0.0, 0.0}, n_sway2 = {0.0, 0.0}, n_tilt = {0.0, 0.0};
     double excess = 0.0;
     double shake_t = 0.0;
+    double hd_sx = 0.0, hd_sz = 0.0;
     int kind;
     int i;
     long f;
@@ -425,30 +460,43 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
     for (i = 0; i < 4; i++) {
         leg[i].neutral_body.x -= (float)cx_body;
     }
-    /* Grazing posture: neck (and head) pitched down until the muzzle is a
-     * few cm above the floor, within the limits (bisection on the model). */
+    /* Grazing posture. The neck base stands ~0.59 m up and neck + head
+     * reach ~0.47 m below it, so the fore quarters come down: the trunk
+     * pitches nose-down (root, lumbar and thoracic, within their limits;
+     * the fore legs flex under it through the leg IK, hoofs planted), the
+     * neck goes down to 95 % of its flexion limit and the head pitch is
+     * found by bisection so that the muzzle is at GRAZE_MUZZLE_M (x size)
+     * in the rest stance; a per-frame correction on the head holds it
+     * there against the looking around and the sway. */
+    hj_muzzle = (int)sk_model_find_joint(m, "head_end");
     {
-        int hj = (int)sk_model_find_joint(m, "head_end");
-        double lo = 0.0, hi = clampd((double)m->seg[neck].lim_hi_rad.y, 0.0, 1.3);
+        double lo = (double)m->seg[head].lim_lo_rad.y, hi = (double)m->seg[head].lim_hi_rad.y;
+        double zbest = 1e9, hbest = hi;
         int it;
-        for (it = 0; it < 40 && hj >= 0; it++) {
+        graze_neck = 0.95 * (double)m->seg[neck].lim_hi_rad.y;
+        /* the muzzle is lowest with the head near vertical: scan for that
+         * pitch, then bisect on the monotonic side below it */
+        for (it = 0; it <= 2 * HEAD_SCAN && hj_muzzle >= 0; it++) {
+            double hp = lo + (hi - lo) * (double)it / (2.0 * HEAD_SCAN);
+            double zm = graze_muzzle_z(m, pelvis, lumbar, thoracic, neck, head, hj_muzzle, graze_neck, hp);
+            if (zm < zbest) {
+                zbest = zm;
+                hbest = hp;
+            }
+        }
+        graze_head_max = hbest;
+        hi = hbest;
+        for (it = 0; it < 40 && hj_muzzle >= 0; it++) {
             double mid = 0.5 * (lo + hi);
-            sk_vec3_t js[SK_MAX_JOINTS];
-            sk_pose_t p2;
-            sk_frames_t f2;
-            sk_pose_rest(m, &p2);
-            p2.q[neck] = rv_q(m, neck, 0.0, mid, 0.0, NULL);
-            p2.q[head] = rv_q(m, head, 0.0, 0.45 * mid, 0.0, NULL);
-            (void)sk_fk(m, &p2, &f2);
-            (void)sk_fk_joints(m, &f2, js);
-            if ((double)js[hj].z > 0.05 * s) {
+            /* the muzzle descends while the head turns towards vertical */
+            if (graze_muzzle_z(m, pelvis, lumbar, thoracic, neck, head, hj_muzzle, graze_neck, mid) >
+                GRAZE_MUZZLE_M * s) {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        graze_neck = 0.5 * (lo + hi);
-        graze_head = 0.45 * graze_neck;
+        graze_head = 0.5 * (lo + hi);
     }
     gaits[0].freq_hz = 1.0 / sq; /* sheep walk ~1 Hz, duty 0.65 */
     gaits[0].duty = 0.65;
@@ -587,14 +635,16 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
             double al = dt / (tau + dt);
             neck_p += al * (neck_t - neck_p);
             head_p += al * (head_t - head_p);
+            gw += al * ((a->type == ACT_GRAZE ? 1.0 : 0.0) - gw);
         }
         sk_pose_rest(m, &pose);
-        qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr), qaxis(0, roll)));
+        qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr + gw * GRAZE_PITCH_ROOT), qaxis(0, roll)));
         pose.root_m = sk_vec3((float)(x - cx_body * cos(heading)), (float)(y - cx_body * sin(heading)),
                               (float)(rest_z - bob - drop_s));
         pose.q[pelvis] = qroot;
-        pose.q[lumbar] = rv_q(m, lumbar, 0.0, -0.5 * pitch_osc, 0.5 * lat, &excess);
-        pose.q[thoracic] = rv_q(m, thoracic, -0.5 * roll, -0.5 * pitch_osc, 0.5 * lat, &excess);
+        pose.q[lumbar] = rv_q(m, lumbar, 0.0, -0.5 * pitch_osc + gw * GRAZE_PITCH_LUMBAR, 0.5 * lat, &excess);
+        pose.q[thoracic] =
+            rv_q(m, thoracic, -0.5 * roll, -0.5 * pitch_osc + gw * GRAZE_PITCH_THORACIC, 0.5 * lat, &excess);
         {
             double sx = 0.0, sz = 0.0;
             if (a->type == ACT_SHAKE) {
@@ -604,7 +654,9 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                 shake_t += dt;
             }
             pose.q[neck] = rv_q(m, neck, 0.0, neck_p, look + 0.3 * lat, &excess);
-            pose.q[head] = rv_q(m, head, sx, head_p, 0.3 * look + sz, &excess);
+            pose.q[head] = rv_q(m, head, sx, head_p + gw * graze_c, 0.3 * look + sz, &excess);
+            hd_sx = sx;
+            hd_sz = 0.3 * look + sz;
         }
         (void)sk_fk(m, &pose, &fr);
 
@@ -667,6 +719,14 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     legang = atan2(-fwd, hgt > 0.05 ? hgt : 0.05);
                     if (L->swing) {
                         flex = (L->fore ? 0.9 : -0.35) * sin(SYNTH_PI * L->u);
+                    }
+                    /* grazing: the fore legs fold under the lowered
+                     * withers at the carpus (the cannon's preferred pitch
+                     * tilts; held upright, the IK left the hoofs pressed
+                     * into the floor and the height and pitch controllers
+                     * lifted the trunk back up) */
+                    if (L->fore) {
+                        flex += gw * GRAZE_CARPUS;
                     }
                     footp[i] = 0.6 * legang + flex;
                 }
@@ -744,12 +804,43 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                         double body_l = (double)(leg[0].neutral_body.x - leg[2].neutral_body.x);
                         double dp = (efo / nfo - ehi / nhi) / (body_l > 0.1 ? body_l : 0.1);
                         pitch_corr = clampd(pitch_corr * (1.0 - dt / 2.0) + clampd(dp, -0.003, 0.003), -0.12, 0.12);
-                        qroot = sk_quat_mul(qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr), qaxis(0, roll)));
+                        qroot = sk_quat_mul(
+                            qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr + gw * GRAZE_PITCH_ROOT), qaxis(0, roll)));
                         pose.q[pelvis] = qroot;
                     }
                 }
                 (void)need;
             }
+        }
+        if (gw > 1e-3 && hj_muzzle >= 0) {
+            /* hold the muzzle at the grass: two secant steps on the head
+             * pitch correction, warm-started from the last frame's; after
+             * the bout the correction is frozen and fades out with gw */
+            int it;
+            for (it = 0; it < (a->type == ACT_GRAZE ? 2 : 0); it++) {
+                double z0, z1, dz;
+                const double h_d = 0.01;
+                sk_vec3_t js[SK_MAX_JOINTS];
+                pose.q[head] = rv_q(m, head, hd_sx, head_p + gw * graze_c, hd_sz, NULL);
+                (void)sk_fk(m, &pose, &fr);
+                (void)sk_fk_joints(m, &fr, js);
+                z0 = (double)js[hj_muzzle].z;
+                pose.q[head] = rv_q(m, head, hd_sx, head_p + gw * (graze_c + h_d), hd_sz, NULL);
+                (void)sk_fk(m, &pose, &fr);
+                (void)sk_fk_joints(m, &fr, js);
+                z1 = (double)js[hj_muzzle].z;
+                dz = (z1 - z0) / h_d;
+                if (!(fabs(dz) > 1e-4)) {
+                    break;
+                }
+                graze_c = clampd(graze_c - (z0 - GRAZE_MUZZLE_M * s) / dz, -0.6, 0.6);
+                /* past the vertical head the muzzle rises again */
+                if (head_p + gw * graze_c > graze_head_max) {
+                    graze_c = (graze_head_max - head_p) / gw;
+                }
+                graze_c = clampd(graze_c, -0.6, 0.6);
+            }
+            pose.q[head] = rv_q(m, head, hd_sx, head_p + gw * graze_c, hd_sz, &excess);
         }
         out->poses[f] = pose;
     }
@@ -854,41 +945,12 @@ static void human_angles(int act, double t, const hseg_t *h, double rv[][3], dou
         rv[h->abdomen][1] = 0.2 * lean * d2r;
         break;
     }
-    case HA_JUMP: {
-        /* countermovement jump every 2.5 s: crouch, push, 0.4 s flight, land */
-        double c = fmod(t, 2.5);
-        double cr = 0.0;  /* crouch 0..1 */
-        double pf = 0.0;  /* plantar flexion 0..1 */
-        double arm = 0.0;
-        if (c < 0.5) {
-            cr = sin(0.5 * SYNTH_PI * c / 0.5);
-            arm = -cr;
-        } else if (c < 0.7) {
-            double u = (c - 0.5) / 0.2;
-            cr = 1.0 - u;
-            pf = u;
-            arm = -1.0 + 2.5 * u;
-        } else if (c < 1.1) {
-            double tf = c - 0.7;
-            *flight_m = 1.962 * tf - 0.5 * GRAV * tf * tf;
-            pf = 1.0 - 0.6 * tf / 0.4;
-            arm = 1.5 - 2.0 * tf / 0.4;
-        } else if (c < 1.4) {
-            double u = (c - 1.1) / 0.3;
-            cr = 0.7 * sin(SYNTH_PI * u);
-            pf = 0.4 * (1.0 - u);
-            arm = -0.5 * cos(0.5 * SYNTH_PI * u); /* continues from the flight's -0.5 */
-        }
-        for (sd = 0; sd < 2; sd++) {
-            rv[h->thigh[sd]][1] = -50.0 * d2r * cr;
-            rv[h->shank[sd]][1] = 95.0 * d2r * cr;
-            rv[h->foot[sd]][1] = (-28.0 * cr + 30.0 * pf) * d2r;
-            rv[h->uarm[sd]][1] = -40.0 * d2r * arm;
-            rv[h->farm[sd]][1] = -20.0 * d2r;
-        }
-        *pelvis_pitch = 40.0 * d2r * cr;
+    case HA_JUMP:
+        /* legs, root, arms and pelvis pitch come from the jump's own
+         * timeline (hjump_*); only the forearms are set here */
+        rv[h->farm[0]][1] = -20.0 * d2r;
+        rv[h->farm[1]][1] = -20.0 * d2r;
         break;
-    }
     case HA_ARMS: {
         /* arm swings: alternating flexion and abduction circles */
         double w = 2.0 * SYNTH_PI * 0.5 * t;
@@ -1207,6 +1269,224 @@ static void hwalk_step(const sk_model_t *m, const hseg_t *h, hwalk_t *w, sk_pose
     w->tw += dt;
 }
 
+/* ---- human jump: a countermovement jump on planted feet ------------------
+ * The jump is driven like the walk, from the feet up: both toes stay where
+ * they stood, the pelvis height follows a designed C1 curve (cubic Hermite
+ * pieces: position and velocity continuous at every phase change) and the
+ * two-link leg IK (hleg_ik) turns pelvis, toe and foot pitch into hip, knee
+ * and ankle rotations. One cycle (HJ_CYCLE s): quiet stand 0.6 s, crouch
+ * (countermovement) 0.45 s, push-off at constant acceleration up to the
+ * take-off speed v0 with the heels rising, ballistic flight (pelvis a
+ * parabola under g, the legs first finishing their extension, then tucking
+ * a little, then reaching for the floor so that the toes arrive at zero
+ * speed), landing on the toes at -v0 with a constant deceleration into a
+ * crouch while the heels come down, recovery to standing. The old
+ * angle-curve jump rooted the body on its lowest toe/heel point; the switch
+ * between the two at landing was a pelvis step of ~5 m/s in one frame. */
+
+#define HJ_CYCLE 2.6    /* s; mixed recordings give the jump two whole cycles */
+#define HJ_NK 12
+
+typedef struct {
+    int n;
+    double t[HJ_NK], y[HJ_NK], v[HJ_NK];
+} hknots_t;
+
+static void hk_add(hknots_t *k, double t, double y, double v)
+{
+    if (k->n < HJ_NK) {
+        k->t[k->n] = t;
+        k->y[k->n] = y;
+        k->v[k->n] = v;
+        k->n++;
+    }
+}
+
+/* Cubic Hermite through the knots; constant outside them. */
+static double hk_eval(const hknots_t *k, double t)
+{
+    int i;
+    if (k->n == 0) {
+        return 0.0;
+    }
+    if (t <= k->t[0]) {
+        return k->y[0];
+    }
+    for (i = 0; i + 1 < k->n; i++) {
+        if (t < k->t[i + 1]) {
+            double T = k->t[i + 1] - k->t[i];
+            double u = (t - k->t[i]) / T;
+            double h00 = (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u), h10 = u * (1.0 - u) * (1.0 - u);
+            double h01 = u * u * (3.0 - 2.0 * u), h11 = u * u * (u - 1.0);
+            return h00 * k->y[i] + h10 * T * k->v[i] + h01 * k->y[i + 1] + h11 * T * k->v[i + 1];
+        }
+    }
+    return k->y[k->n - 1];
+}
+
+typedef struct {
+    int active;
+    sk_vec3_t toe[2];     /* planted toe points (z = 0) */
+    double yaw[2];
+    double x0, y0, z_s;   /* standing root */
+    double heading;
+    double d_cm;          /* countermovement depth */
+    double v0;            /* take-off speed */
+    double t_to, t_land, t_f, y_to;
+    hknots_t z;           /* root height above z_s, outside the flight */
+    hknots_t leg;         /* flight: root height minus toe height */
+    hknots_t phi;         /* foot pitch (heel up) */
+    hknots_t arm;         /* arm swing, -1 back .. 1.5 forward-up */
+    hknots_t cr;          /* crouch 0..1: pelvis pitch and hips back */
+    double rv_last[SK_MAX_SEGMENTS][3];
+    double pp_last;
+} hjump_t;
+
+/* Ankle height above a toe on the floor at foot pitch phi. */
+static double ankle_h(const sk_model_t *m, int foot, double phi)
+{
+    sk_vec3_t e = m->seg[foot].end_m;
+    return (double)e.x * sin(phi) - (double)e.z * cos(phi);
+}
+
+/* Start a jump from the current pose: toes planted where they are. */
+static void hjump_begin(const sk_model_t *m, const hseg_t *h, hjump_t *J, const sk_pose_t *cur, double heading,
+                        double hs)
+{
+    const double phi_to = 35.0 * SYNTH_PI / 180.0;
+    const double Lleg = (double)(sk_vec3_norm(m->seg[h->shank[0]].offset_m) + sk_vec3_norm(m->seg[h->foot[0]].offset_m));
+    sk_frames_t fr;
+    double t_q = 0.6, t_b, t_ab, t_rec, t_push, t_a, d_l, eps, tuck, hor;
+    int sd;
+    (void)sk_fk(m, cur, &fr);
+    for (sd = 0; sd < 2; sd++) {
+        sk_vec3_t xa = sk_quat_rotate(fr.rot[h->foot[sd]], sk_vec3(1.0f, 0.0f, 0.0f));
+        J->toe[sd] = sk_frames_point(&fr, (uint32_t)h->foot[sd], m->seg[h->foot[sd]].end_m);
+        J->toe[sd].z = 0.0f;
+        J->yaw[sd] = atan2((double)xa.y, (double)xa.x);
+    }
+    J->x0 = (double)cur->root_m.x;
+    J->y0 = (double)cur->root_m.y;
+    J->heading = heading;
+    /* stand with the knees just off full extension (the IK's reach limit) */
+    J->z_s = (double)cur->root_m.z - 0.008 * hs;
+    J->d_cm = 0.20 * hs;
+    J->v0 = 2.2 * sqrt(hs); /* countermovement jump take-off ~2-2.5 m/s */
+    /* take-off: leg at 95 % of its length, heels up phi_to */
+    hor = 0.0;
+    {
+        sk_vec3_t a = ankle_from_toe(m, h->foot[0], J->toe[0], J->yaw[0], phi_to);
+        sk_vec3_t hip = sk_vec3_add(cur->root_m, sk_quat_rotate(cur->q[0], m->seg[h->thigh[0]].offset_m));
+        double dx = (double)(a.x - hip.x), dy = (double)(a.y - hip.y);
+        hor = dx * dx + dy * dy;
+    }
+    J->y_to = sqrt((0.95 * Lleg) * (0.95 * Lleg) - hor) + ankle_h(m, h->foot[0], phi_to) - J->z_s;
+    t_b = t_q + 0.45;
+    t_push = 2.0 * (J->d_cm + J->y_to) / J->v0; /* constant acceleration from rest */
+    J->t_to = t_b + t_push;
+    J->t_f = 2.0 * J->v0 / GRAV;
+    J->t_land = J->t_to + J->t_f;
+    d_l = 0.15 * hs;
+    t_a = 2.0 * (J->y_to + d_l) / J->v0; /* constant deceleration to rest */
+    t_ab = J->t_land + t_a;
+    t_rec = t_ab + 0.45;
+    memset(&J->z, 0, sizeof J->z);
+    hk_add(&J->z, 0.0, (double)cur->root_m.z - J->z_s, 0.0); /* from where it stands */
+    hk_add(&J->z, t_q, 0.0, 0.0);
+    hk_add(&J->z, t_b, -J->d_cm, 0.0);
+    hk_add(&J->z, J->t_to, J->y_to, J->v0);
+    hk_add(&J->z, J->t_land, J->y_to, -J->v0); /* flight in between: the parabola */
+    hk_add(&J->z, t_ab, -d_l, 0.0);
+    hk_add(&J->z, t_rec < HJ_CYCLE ? t_rec : HJ_CYCLE, 0.0, 0.0);
+    /* flight leg (root minus toe height): extension finishes at constant
+     * deceleration within eps, tuck, reach, and shortening at v0 at
+     * touchdown so that the toe lands at zero speed */
+    eps = 0.025 * hs;
+    tuck = 0.06 * hs;
+    memset(&J->leg, 0, sizeof J->leg);
+    {
+        double L0 = J->z_s + J->y_to;
+        double t1 = 2.0 * eps / J->v0;
+        hk_add(&J->leg, 0.0, L0, J->v0);
+        hk_add(&J->leg, t1, L0 + eps, 0.0);
+        hk_add(&J->leg, 0.5 * J->t_f, L0 - tuck, 0.0);
+        hk_add(&J->leg, J->t_f - t1, L0 + eps, 0.0);
+        hk_add(&J->leg, J->t_f, L0, -J->v0);
+    }
+    memset(&J->phi, 0, sizeof J->phi);
+    /* heels a little up in the crouches: the model's ankle dorsiflexes
+     * 25 deg at most, a flat foot under a deep crouch needs more */
+    hk_add(&J->phi, t_q, 0.0, 0.0);
+    hk_add(&J->phi, t_b, 0.2, 0.0);
+    hk_add(&J->phi, J->t_to, phi_to, 0.0);
+    hk_add(&J->phi, J->t_to + 0.5 * J->t_f, phi_to + 0.15, 0.0);
+    hk_add(&J->phi, J->t_land, phi_to, 0.0);
+    hk_add(&J->phi, t_ab, 0.15, 0.0);
+    hk_add(&J->phi, t_rec < HJ_CYCLE ? t_rec : HJ_CYCLE, 0.0, 0.0);
+    memset(&J->arm, 0, sizeof J->arm);
+    hk_add(&J->arm, t_q, 0.0, 0.0);
+    hk_add(&J->arm, t_b - 0.1, -1.0, 0.0);
+    hk_add(&J->arm, J->t_to, 1.5, 0.0);
+    hk_add(&J->arm, J->t_land, -0.3, 0.0);
+    hk_add(&J->arm, t_rec < HJ_CYCLE ? t_rec : HJ_CYCLE, 0.0, 0.0);
+    /* the crouch follows time, not the root height: as a function of the
+     * height its onset at landing (u^2 at 2 m/s) shook the hips back and
+     * forth at 28 m/s^2 */
+    memset(&J->cr, 0, sizeof J->cr);
+    hk_add(&J->cr, t_q, 0.0, 0.0);
+    hk_add(&J->cr, t_b, 1.0, 0.0);
+    hk_add(&J->cr, J->t_to, 0.0, 0.0);
+    hk_add(&J->cr, J->t_land, 0.0, 0.0);
+    hk_add(&J->cr, t_ab, 0.6, 0.0);
+    hk_add(&J->cr, t_rec < HJ_CYCLE ? t_rec : HJ_CYCLE, 0.0, 0.0);
+    J->active = 1;
+}
+
+/* The jump's root height, toe height, foot pitch, crouch (0..1) and arm
+ * swing at time c into the cycle. */
+static void hjump_eval(const hjump_t *J, double c, double *zr, double *ht, double *phi, double *cr, double *arm)
+{
+    if (c > J->t_to && c < J->t_land) {
+        double tf = c - J->t_to;
+        *zr = J->z_s + J->y_to + J->v0 * tf - 0.5 * GRAV * tf * tf;
+        *ht = *zr - hk_eval(&J->leg, tf);
+        if (*ht < 0.0) {
+            *ht = 0.0;
+        }
+    } else {
+        *zr = J->z_s + hk_eval(&J->z, c);
+        *ht = 0.0;
+    }
+    *phi = hk_eval(&J->phi, c);
+    *cr = hk_eval(&J->cr, c);
+    *arm = hk_eval(&J->arm, c);
+}
+
+/* One frame of the jump: pose arrives with every non-leg rotation set
+ * (pelvis included); sets the root and the legs. */
+static void hjump_step(const sk_model_t *m, const hseg_t *h, const hjump_t *J, sk_pose_t *pose, double c,
+                       double hs, double *excess, unsigned char st[2])
+{
+    double zr, ht, phi, cr, arm;
+    int sd;
+    hjump_eval(J, c, &zr, &ht, &phi, &cr, &arm);
+    {
+        /* the hips go back as the body folds over the feet */
+        double back = 0.10 * hs * cr;
+        pose->root_m.x = (float)(J->x0 - back * cos(J->heading));
+        pose->root_m.y = (float)(J->y0 - back * sin(J->heading));
+        pose->root_m.z = (float)zr;
+    }
+    for (sd = 0; sd < 2; sd++) {
+        sk_vec3_t toe = J->toe[sd];
+        sk_vec3_t A;
+        toe.z = (float)ht;
+        A = ankle_from_toe(m, h->foot[sd], toe, J->yaw[sd], phi);
+        hleg_ik(m, h, sd, pose, A, J->yaw[sd], phi, excess);
+        st[sd] = (unsigned char)(ht < 0.01);
+    }
+}
+
 static int biped(synth_result_t *out, char *err, size_t errlen)
 {
     const sk_model_t *m = &out->model;
@@ -1225,6 +1505,7 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
     double wx, wy;
     anchor_t an;
     hwalk_t hw;
+    hjump_t jp;
     double excess = 0.0;
     double rest_z;
     long f;
@@ -1236,6 +1517,7 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
     }
     memset(&an, 0, sizeof an);
     memset(&hw, 0, sizeof hw);
+    memset(&jp, 0, sizeof jp);
     synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MOTION);
     single = strcmp(mo, "tpose") == 0   ? HA_TPOSE
              : strcmp(mo, "apose") == 0 ? HA_APOSE
@@ -1258,7 +1540,7 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
             switch (a) {
             case HA_WALK: d = synth_rng_range(&g, 5.0, 9.0); break;
             case HA_SIT: d = 7.0; break;
-            case HA_JUMP: d = 5.0; break;
+            case HA_JUMP: d = 2.0 * HJ_CYCLE; break; /* whole jump cycles */
             case HA_ARMS: d = synth_rng_range(&g, 3.0, 6.0); break;
             default: d = synth_rng_range(&g, 1.5, 3.0); break;
             }
@@ -1325,11 +1607,34 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
             }
             pp = amp * pp + (1.0 - amp) * pp3;
         }
+        if (act == HA_JUMP) {
+            double d2r = SYNTH_PI / 180.0;
+            double zr, ht, phi, cr, arm;
+            if (!jp.active) {
+                sk_pose_t b = prevp;
+                if (f == 0) {
+                    sk_pose_rest(m, &b);
+                    b.root_m = out->poses[0].root_m;
+                    b.q[0] = out->poses[0].q[0];
+                }
+                hjump_begin(m, &h, &jp, &b, heading, hs);
+            }
+            if (t - t0 >= HJ_CYCLE) {
+                jp.z.y[0] = 0.0; /* later cycles start from the standing height */
+            }
+            hjump_eval(&jp, fmod(t - t0, HJ_CYCLE), &zr, &ht, &phi, &cr, &arm);
+            rv[h.uarm[0]][1] = -40.0 * d2r * arm;
+            rv[h.uarm[1]][1] = -40.0 * d2r * arm;
+            pp = 40.0 * d2r * cr;
+        }
         if (si > 0 && t - t0 < 0.6) { /* crossfade from the previous activity */
             memset(rv2, 0, sizeof rv2);
             if (seq[si - 1] == HA_WALK) {
                 memcpy(rv2, hw.rv_last, sizeof rv2);
                 pp2 = hw.pp_last;
+            } else if (seq[si - 1] == HA_JUMP) {
+                memcpy(rv2, jp.rv_last, sizeof rv2);
+                pp2 = jp.pp_last;
             } else {
                 human_angles(seq[si - 1], t - (t0 - dur[si - 1]), &h, rv2, &fl2, &pp2);
             }
@@ -1399,10 +1704,50 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
             memcpy(hw.rv_last[0], rv[0], sizeof hw.rv_last[0]);
             hw.pp_last = pp;
             hw.active = 1;
+            jp.active = 0;
             an.have_prev = 0; /* re-anchor on the planted foot after the walk */
+        } else if (act == HA_JUMP) {
+            unsigned char st[2];
+            sk_quat_t qrv[SK_MAX_SEGMENTS];
+            hw.active = 0;
+            memcpy(qrv, pose.q, sizeof qrv);
+            hjump_step(m, &h, &jp, &pose, fmod(t - t0, HJ_CYCLE), hs, &excess, st);
+            if (blend < 1.0) {
+                /* crossfade: the legs come from the previous activity's
+                 * angles into the IK's (the jump starts standing still) */
+                int sd;
+                for (sd = 0; sd < 2; sd++) {
+                    const int ls[3] = {h.thigh[sd], h.shank[sd], h.foot[sd]};
+                    int q;
+                    for (q = 0; q < 3; q++) {
+                        sk_quat_t a = qrv[ls[q]], b = pose.q[ls[q]];
+                        float dp = a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z;
+                        float sg = dp < 0.0f ? -1.0f : 1.0f;
+                        sk_quat_t r;
+                        r.w = (float)((1.0 - blend) * (double)a.w + blend * (double)(sg * b.w));
+                        r.x = (float)((1.0 - blend) * (double)a.x + blend * (double)(sg * b.x));
+                        r.y = (float)((1.0 - blend) * (double)a.y + blend * (double)(sg * b.y));
+                        r.z = (float)((1.0 - blend) * (double)a.z + blend * (double)(sg * b.z));
+                        (void)sk_quat_normalize(r, &r);
+                        pose.q[ls[q]] = clamp_q(m, ls[q], r, &excess);
+                    }
+                }
+            }
+            out->stance[f * 4] = st[0];
+            out->stance[f * 4 + 1] = st[1];
+            for (sgi = 1; sgi < m->n_segments; sgi++) {
+                sk_vec3_t r3 = sk_quat_to_rotvec(pose.q[sgi]);
+                jp.rv_last[sgi][0] = (double)r3.x;
+                jp.rv_last[sgi][1] = (double)r3.y;
+                jp.rv_last[sgi][2] = (double)r3.z;
+            }
+            memcpy(jp.rv_last[0], rv[0], sizeof jp.rv_last[0]);
+            jp.pp_last = pp;
+            an.have_prev = 0;
         } else {
             unsigned char st[2];
             hw.active = 0;
+            jp.active = 0;
             place_root(m, &h, &pose, fl, &an, 1, st);
             out->stance[f * 4] = st[0];
             out->stance[f * 4 + 1] = st[1];

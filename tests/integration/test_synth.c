@@ -214,9 +214,10 @@ static void test_joint_limits(void **state)
  * Markers (present in consecutive frames, merging off) may move the joint
  * bound x 1.2 (a marker sits up to a segment radius off the bone) plus the
  * wobble change (0.5 m/s x dt) plus 6 sigma of the noise difference.
- * Known exception, reported rather than hidden: the human "jump" landing
- * still has a velocity step of the root (root anchoring on floor contact),
- * so its pelvis bounds are not asserted. */
+ * The human "jump" is held to the same pelvis bounds: take-off at
+ * 2.2 m/s (a countermovement jump takes off at ~2-2.5 m/s), flight under
+ * g, landing decelerated at ~11 m/s^2 (real landings can exceed 3 g for a
+ * few frames; the generator's landing is softer, so 30 m/s^2 holds). */
 static void check_continuity(const char *model, const char *motion, uint64_t seed, double seconds)
 {
     synth_params_t p;
@@ -227,7 +228,7 @@ static void check_continuity(const char *model, const char *motion, uint64_t see
     const double vj = human ? 10.0 : 6.0;
     const double vp = 3.0;
     const double ap = 30.0;
-    const int check_pelvis = !(human && strcmp(motion, "jump") == 0);
+    const int check_pelvis = 1;
     double dt, worst_j = 0.0, worst_p = 0.0, worst_a = 0.0, worst_m = 0.0;
     long f;
     uint32_t j;
@@ -318,6 +319,42 @@ static void test_continuity(void **state)
             }
         }
     }
+}
+
+/* Grazing: the muzzle comes down towards the grass with all four hoofs
+ * planted and no joint limit exceeded. The target is the floor (< 6 cm);
+ * the generator reaches 8-10 cm so far (docs/synthetic.md, "Not fixed"),
+ * so the bound asserted is 12 cm (it was ~0.4 m). */
+static void test_graze_reaches_down(void **state)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    double zmin = 1e9;
+    long f;
+    int32_t hj;
+    (void)state;
+    synth_params_default(&p, "sheep");
+    snprintf(p.motion, sizeof p.motion, "graze");
+    p.seconds = 8.0;
+    p.seed = 3U;
+    p.cameras = 0;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    hj = sk_model_find_joint(&r.model, "head_end");
+    assert_true(hj >= 0);
+    for (f = 0; f < r.n_frames; f++) {
+        sk_frames_t fr;
+        sk_vec3_t js[SK_MAX_JOINTS];
+        (void)sk_fk(&r.model, &r.poses[f], &fr);
+        (void)sk_fk_joints(&r.model, &fr, js);
+        zmin = (double)js[hj].z < zmin ? (double)js[hj].z : zmin;
+    }
+    print_message("sheep graze: lowest muzzle %.3f m, limit excess %.4f rad, foot slide %.1f mm/s\n", zmin,
+                  r.stats.joint_limit_excess_rad, r.stats.foot_slide_mm_s);
+    assert_true(zmin < 0.12);
+    assert_true(zmin > 0.0);
+    assert_true(r.stats.foot_slide_mm_s < 5.0);
+    synth_result_free(&r);
 }
 
 /* Human walk: stance feet stay planted (the generator's own statistic). */
@@ -580,7 +617,8 @@ int main(void)
         cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
-        cmocka_unit_test(test_continuity),          cmocka_unit_test(test_walk_feet_planted),
+        cmocka_unit_test(test_continuity),
+        cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_walk_feet_planted),
         cmocka_unit_test(test_bvh_retarget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
