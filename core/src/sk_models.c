@@ -6,6 +6,8 @@
  * sk_model_scale. Frames: x forward, y left, z up; rest pose = standing.
  * Joint limits are boxes on the rotation-vector components of the local
  * rotation, written here in degrees; left and right sides mirror x and z.
+ * The human's limb joints are free: on real recordings their limits cost
+ * more labels than they saved (docs/models.md).
  */
 #include "skeltrack/sk_skeleton.h"
 
@@ -52,29 +54,29 @@ static const sk_model_t human_model = {
         [4] = SEG("head", 3, V(0.0f, 0.0f, H(0.052f)), V(0.0f, 0.0f, H(0.130f)), 0.09f,
             LIM_L(-30.0f, 30.0f, -40.0f, 40.0f, -50.0f, 50.0f), (uint8_t)SK_ROLE_HEAD, 0, 0U),
         [5] = SEG("l_upperarm", 2, V(0.0f, H(0.100f), H(0.098f)), V(0.0f, 0.0f, H(-0.186f)), 0.045f,
-            LIM_L(-30.0f, 170.0f, -180.0f, 60.0f, -90.0f, 90.0f), (uint8_t)SK_ROLE_FORELIMB, 1, 1U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, 1, 1U),
         [6] = SEG("l_forearm", 5, V(0.0f, 0.0f, H(-0.186f)), V(0.0f, 0.0f, H(-0.146f)), 0.035f,
-            LIM_L(-10.0f, 10.0f, -150.0f, 5.0f, -90.0f, 90.0f), (uint8_t)SK_ROLE_FORELIMB, 1, 2U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, 1, 2U),
         [7] = SEG("l_hand", 6, V(0.0f, 0.0f, H(-0.146f)), V(0.0f, 0.0f, H(-0.108f)), 0.03f,
-            LIM_L(-40.0f, 40.0f, -70.0f, 80.0f, -25.0f, 25.0f), (uint8_t)SK_ROLE_FORELIMB, 1, 3U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, 1, 3U),
         [8] = SEG("r_upperarm", 2, V(0.0f, H(-0.100f), H(0.098f)), V(0.0f, 0.0f, H(-0.186f)), 0.045f,
-            LIM_R(-30.0f, 170.0f, -180.0f, 60.0f, -90.0f, 90.0f), (uint8_t)SK_ROLE_FORELIMB, -1, 1U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, -1, 1U),
         [9] = SEG("r_forearm", 8, V(0.0f, 0.0f, H(-0.186f)), V(0.0f, 0.0f, H(-0.146f)), 0.035f,
-            LIM_R(-10.0f, 10.0f, -150.0f, 5.0f, -90.0f, 90.0f), (uint8_t)SK_ROLE_FORELIMB, -1, 2U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, -1, 2U),
         [10] = SEG("r_hand", 9, V(0.0f, 0.0f, H(-0.146f)), V(0.0f, 0.0f, H(-0.108f)), 0.03f,
-            LIM_R(-40.0f, 40.0f, -70.0f, 80.0f, -25.0f, 25.0f), (uint8_t)SK_ROLE_FORELIMB, -1, 3U),
+            FREE, (uint8_t)SK_ROLE_FORELIMB, -1, 3U),
         [11] = SEG("l_thigh", 0, V(0.0f, H(0.050f), 0.0f), V(0.0f, 0.0f, H(-0.245f)), 0.07f,
-            LIM_L(-30.0f, 50.0f, -125.0f, 30.0f, -45.0f, 45.0f), (uint8_t)SK_ROLE_HINDLIMB, 1, 1U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, 1, 1U),
         [12] = SEG("l_shank", 11, V(0.0f, 0.0f, H(-0.245f)), V(0.0f, 0.0f, H(-0.246f)), 0.05f,
-            LIM_L(-8.0f, 8.0f, -5.0f, 150.0f, -20.0f, 20.0f), (uint8_t)SK_ROLE_HINDLIMB, 1, 2U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, 1, 2U),
         [13] = SEG("l_foot", 12, V(0.0f, 0.0f, H(-0.246f)), V(H(0.114f), 0.0f, H(-0.039f)), 0.04f,
-            LIM_L(-30.0f, 30.0f, -25.0f, 50.0f, -30.0f, 30.0f), (uint8_t)SK_ROLE_HINDLIMB, 1, 3U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, 1, 3U),
         [14] = SEG("r_thigh", 0, V(0.0f, H(-0.050f), 0.0f), V(0.0f, 0.0f, H(-0.245f)), 0.07f,
-            LIM_R(-30.0f, 50.0f, -125.0f, 30.0f, -45.0f, 45.0f), (uint8_t)SK_ROLE_HINDLIMB, -1, 1U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, -1, 1U),
         [15] = SEG("r_shank", 14, V(0.0f, 0.0f, H(-0.245f)), V(0.0f, 0.0f, H(-0.246f)), 0.05f,
-            LIM_R(-8.0f, 8.0f, -5.0f, 150.0f, -20.0f, 20.0f), (uint8_t)SK_ROLE_HINDLIMB, -1, 2U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, -1, 2U),
         [16] = SEG("r_foot", 15, V(0.0f, 0.0f, H(-0.246f)), V(H(0.114f), 0.0f, H(-0.039f)), 0.04f,
-            LIM_R(-30.0f, 30.0f, -25.0f, 50.0f, -30.0f, 30.0f), (uint8_t)SK_ROLE_HINDLIMB, -1, 3U),
+            FREE, (uint8_t)SK_ROLE_HINDLIMB, -1, 3U),
     },
     .joint = {
         [0] = JNT("pelvis", 0, V(0.0f, 0.0f, 0.0f)),

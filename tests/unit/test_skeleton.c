@@ -194,9 +194,9 @@ static void test_fk_bad_pose(void **state)
 
 static void test_clamp(void **state)
 {
-    const sk_model_t *m = sk_model_human();
-    int32_t knee = sk_model_find_segment(m, "l_shank");
-    sk_vec3_t rv = sk_vec3(0.0f, -1.0f, 0.0f); /* hyperextension */
+    const sk_model_t *m = sk_model_sheep();
+    int32_t knee = sk_model_find_segment(m, "lh_lower");
+    sk_vec3_t rv = sk_vec3(0.0f, -1.5f, 0.0f); /* stifle far past its extension limit */
     float ex;
     (void)state;
     assert_true(knee > 0);
@@ -208,9 +208,18 @@ static void test_clamp(void **state)
     assert_float_equal(sk_model_clamp_rotvec(m, 0, &rv), 0.0f, 0.0f);
     /* left/right mirror of abduction limits */
     {
-        int32_t l = sk_model_find_segment(m, "l_upperarm");
-        int32_t r = sk_model_find_segment(m, "r_upperarm");
+        int32_t l = sk_model_find_segment(m, "lf_upper");
+        int32_t r = sk_model_find_segment(m, "rf_upper");
         assert_float_equal(m->seg[l].lim_hi_rad.x, -m->seg[r].lim_lo_rad.x, 1e-6f);
+        assert_true(m->seg[l].lim_hi_rad.x > m->seg[r].lim_hi_rad.x); /* not symmetric: mirrored */
+    }
+    /* the human's limbs are free (docs/models.md), its spine is not */
+    {
+        const sk_model_t *h = sk_model_human();
+        sk_vec3_t big = sk_vec3(2.0f, -2.0f, 2.0f);
+        assert_float_equal(sk_model_clamp_rotvec(h, (uint32_t)sk_model_find_segment(h, "l_shank"), &big), 0.0f, 0.0f);
+        big = sk_vec3(2.0f, -2.0f, 2.0f);
+        assert_true(sk_model_clamp_rotvec(h, (uint32_t)sk_model_find_segment(h, "abdomen"), &big) > 1.0f);
     }
 }
 
