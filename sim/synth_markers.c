@@ -14,6 +14,8 @@
 /* Wobble factor of a segment: soft tissue over thighs and the trunk moves
  * most, over the distal limb and the skull least (Camomilla et al. 2017,
  * Leardini et al. 2005 for humans; Schwencke et al. 2012 for horses). */
+#define SYNTH_MIN_SPACING_M 0.02
+
 static double wobble_factor(const sk_segment_t *s)
 {
     if (s->role == (uint8_t)SK_ROLE_HEAD) {
@@ -132,7 +134,22 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
                 /* trunk markers of a quadruped sit on the back and flanks:
                  * nobody fixes a marker under the belly */
                 if (!(quad && sg->role == (uint8_t)SK_ROLE_TRUNK && nrm.z < -0.35f)) {
-                    break;
+                    /* markers are balls of 10-15 mm on bases: nobody sticks two
+                     * on top of each other (2 cm apart at least, less on a
+                     * small animal's short bones) */
+                    sk_vec3_t cand = sk_vec3_add(sk_vec3_scale(d, (float)(t * L)),
+                                                 sk_vec3_scale(nrm, sg->radius_m));
+                    double sep = (0.5 * L < SYNTH_MIN_SPACING_M) ? 0.5 * L : SYNTH_MIN_SPACING_M;
+                    int q, clash = 0;
+                    for (q = 0; q < k; q++) {
+                        if (out->markers[q].segment == (int)s &&
+                            (double)sk_vec3_dist(out->markers[q].local_m, cand) < sep) {
+                            clash = 1;
+                        }
+                    }
+                    if (!clash || tries == 63) {
+                        break;
+                    }
                 }
             }
             rad = (double)sg->radius_m * synth_rng_range(&g, 0.9, 1.1);
