@@ -12,6 +12,7 @@
  * depth-first order of the tree (children in index order); leaves get an
  * End Site at their bone end.
  */
+#include "errfmt.h"
 #include "bvh.h"
 
 #include <math.h>
@@ -21,23 +22,6 @@
 static const double BVH_PI = 3.14159265358979323846;
 #define BVH_CM_PER_M 100.0
 #define BVH_COUNT_WIDTH 10
-
-static void bvh_err(char *err, size_t errlen, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void bvh_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* World vector (x fwd, y left, z up) -> BVH axes (X left, Y up, Z fwd). */
 static void bvh_axes(sk_vec3_t w, double out[3])
@@ -117,26 +101,26 @@ int bvh_open(bvh_writer_t *w, const char *path, const sk_model_t *m, double rate
     int n, k, sp = 0;
     FILE *f;
     if (w == NULL) {
-        bvh_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     memset(w, 0, sizeof *w);
     if (path == NULL || m == NULL || !(rate_hz > 0.0) || !isfinite(rate_hz)) {
-        bvh_err(err, errlen, "bad arguments (path, model, rate)");
+        sim_err(err, errlen, "bad arguments (path, model, rate)");
         return -1;
     }
     if (sk_model_validate(m) != SK_OK) {
-        bvh_err(err, errlen, "model does not validate");
+        sim_err(err, errlen, "model does not validate");
         return -1;
     }
     n = bvh_order(m, order, depth);
     if (n != (int)m->n_segments) {
-        bvh_err(err, errlen, "model tree is not connected");
+        sim_err(err, errlen, "model tree is not connected");
         return -1;
     }
     f = fopen(path, "wb");
     if (f == NULL) {
-        bvh_err(err, errlen, "cannot create %s", path);
+        sim_err(err, errlen, "cannot create %s", path);
         return -1;
     }
     fputs("HIERARCHY\n", f);
@@ -178,7 +162,7 @@ int bvh_open(bvh_writer_t *w, const char *path, const sk_model_t *m, double rate
     fprintf(f, "Frame Time: %.8f\n", 1.0 / rate_hz);
     if (ferror(f) || w->count_pos < 0) {
         fclose(f);
-        bvh_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         return -1;
     }
     w->f = f;

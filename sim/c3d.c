@@ -15,6 +15,7 @@
  * -1 with a reason, never a crash. The writer emits Intel float C3D that
  * this reader (and the common third-party readers) read back losslessly.
  */
+#include "errfmt.h"
 #include "rec.h"
 
 #include <ctype.h>
@@ -32,23 +33,6 @@
 #define C3D_MAX_LIST_PARAMS 300                         /* LABELS, LABELS2 .. LABELS299 */
 
 enum { PROC_INTEL = 84, PROC_DEC = 85, PROC_MIPS = 86 };
-
-static void c3d_err(char *err, size_t errlen, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void c3d_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- byte access ------------------------------------------------------ */
 
@@ -741,21 +725,21 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
     char procname[8];
 
     if (r == NULL) {
-        c3d_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     memset(r, 0, sizeof *r);
     memset(&ps, 0, sizeof ps);
     if (buf == NULL || len == 0) {
-        c3d_err(err, errlen, "empty file");
+        sim_err(err, errlen, "empty file");
         return -1;
     }
     if (len < 2 || buf[1] != 0x50) {
-        c3d_err(err, errlen, "not a C3D file (byte 2 is 0x%02x not 0x50)", len < 2 ? 0U : (unsigned)buf[1]);
+        sim_err(err, errlen, "not a C3D file (byte 2 is 0x%02x not 0x50)", len < 2 ? 0U : (unsigned)buf[1]);
         return -1;
     }
     if (len < C3D_BLOCK) {
-        c3d_err(err, errlen, "truncated: header needs %u bytes, file has %zu", C3D_BLOCK, len);
+        sim_err(err, errlen, "truncated: header needs %u bytes, file has %zu", C3D_BLOCK, len);
         return -1;
     }
     in.b = buf;
@@ -765,11 +749,11 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
     /* Processor type lives in the parameter section's 4-byte header. */
     param_off = buf[0] >= 1 ? ((size_t)buf[0] - 1U) * C3D_BLOCK : 0U;
     if (buf[0] < 2U) {
-        c3d_err(err, errlen, "not a C3D file (parameter block number %u)", (unsigned)buf[0]);
+        sim_err(err, errlen, "not a C3D file (parameter block number %u)", (unsigned)buf[0]);
         return -1;
     }
     if (param_off + 4U > len) {
-        c3d_err(err, errlen, "truncated: parameter section at byte %zu, file has %zu", param_off, len);
+        sim_err(err, errlen, "truncated: parameter section at byte %zu, file has %zu", param_off, len);
         return -1;
     }
     switch (buf[param_off + 3U]) {
@@ -783,7 +767,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
         snprintf(procname, sizeof procname, "MIPS");
         break;
     default:
-        c3d_err(err, errlen, "unknown C3D processor type %u (expected 84, 85 or 86)",
+        sim_err(err, errlen, "unknown C3D processor type %u (expected 84, 85 or 86)",
                 (unsigned)buf[param_off + 3U]);
         return -1;
     }
@@ -803,7 +787,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
     param_end = (data_off > param_off && data_off <= len) ? data_off : len;
     if (buf[param_off + 2U] != 0U) {
         if (params_parse(&in, param_off + 4U, param_end, &ps) != 0) {
-            c3d_err(err, errlen, "out of memory reading parameters");
+            sim_err(err, errlen, "out of memory reading parameters");
             return -1;
         }
     }
@@ -833,7 +817,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
         }
     }
     if (word == 0U) {
-        c3d_err(err, errlen, "bad C3D header: data start block is 0");
+        sim_err(err, errlen, "bad C3D header: data start block is 0");
         goto fail;
     }
     if (n_analog == 0) {
@@ -846,7 +830,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
         }
     }
     if (n_points > C3D_MAX_POINTS) {
-        c3d_err(err, errlen, "too many points (%ld)", n_points);
+        sim_err(err, errlen, "too many points (%ld)", n_points);
         goto fail;
     }
 
@@ -914,7 +898,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
                 want = cand[i];
             }
         }
-        c3d_err(err, errlen, "truncated: data section needs %.0f bytes, file has %zu",
+        sim_err(err, errlen, "truncated: data section needs %.0f bytes, file has %zu",
                 (double)data_off + (double)want * (double)frame_bytes, len);
         goto fail;
     }
@@ -922,11 +906,11 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
         n_frames = 10000000L; /* no data to read: just a bound */
     }
     if ((double)n_frames * (double)n_points * 12.0 > C3D_MAX_XYZ_BYTES) {
-        c3d_err(err, errlen, "recording too large (%ld frames x %ld points)", n_frames, n_points);
+        sim_err(err, errlen, "recording too large (%ld frames x %ld points)", n_frames, n_points);
         goto fail;
     }
     if (rec_alloc(r, (int)n_points, n_frames) != 0) {
-        c3d_err(err, errlen, "out of memory (%ld frames x %ld points)", n_frames, n_points);
+        sim_err(err, errlen, "out of memory (%ld frames x %ld points)", n_frames, n_points);
         memset(r, 0, sizeof *r);
         goto fail;
     }
@@ -984,7 +968,7 @@ int rec_read_c3d_mem(const unsigned char *buf, size_t len, rec_t *r, char *err, 
     }
 
     if (set_labels(&in, &ps, r) != 0 || drop_duplicates(r) != 0) {
-        c3d_err(err, errlen, "out of memory reading labels");
+        sim_err(err, errlen, "out of memory reading labels");
         goto fail;
     }
     free(ps.p);
@@ -1006,12 +990,12 @@ int rec_read_c3d(const char *path, rec_t *r, char *err, size_t errlen)
         memset(r, 0, sizeof *r);
     }
     if (rec_slurp(path, &buf, &len, e2, sizeof e2) != 0) {
-        c3d_err(err, errlen, "%s: %s", path != NULL ? path : "(null)", e2);
+        sim_err(err, errlen, "%s: %s", path != NULL ? path : "(null)", e2);
         return -1;
     }
     rc = rec_read_c3d_mem(buf, len, r, e2, sizeof e2);
     if (rc != 0) {
-        c3d_err(err, errlen, "%s: %s", path, e2);
+        sim_err(err, errlen, "%s: %s", path, e2);
     }
     free(buf);
     return rc;
@@ -1200,11 +1184,11 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
     memset(&o, 0, sizeof o);
     if (path == NULL || r == NULL || r->n_points < 0 || r->n_frames < 0 ||
         (r->n_points > 0 && (r->points == NULL || (r->n_frames > 0 && r->xyz == NULL)))) {
-        c3d_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     if (r->n_points > C3D_MAX_POINTS) {
-        c3d_err(err, errlen, "too many points for C3D (%d > %d)", r->n_points, C3D_MAX_POINTS);
+        sim_err(err, errlen, "too many points for C3D (%d > %d)", r->n_points, C3D_MAX_POINTS);
         return -1;
     }
     n = r->n_points;
@@ -1213,7 +1197,7 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
     models = calloc((size_t)(n > 0 ? n : 1), sizeof *models);
     row = (unsigned char *)malloc((size_t)(n > 0 ? n : 1) * 16U);
     if (labels == NULL || models == NULL || row == NULL) {
-        c3d_err(err, errlen, "out of memory");
+        sim_err(err, errlen, "out of memory");
         goto out;
     }
     for (i = 0; i < n; i++) {
@@ -1272,7 +1256,7 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
     param_blocks = (o.n + 10U + 15U + C3D_BLOCK - 1U) / C3D_BLOCK;
     data_block = 2U + param_blocks;
     if (data_block > 65535U) {
-        c3d_err(err, errlen, "parameter section too large");
+        sim_err(err, errlen, "parameter section too large");
         goto out;
     }
     out_param_head(&o, 1, "DATA_START", 2, 0, NULL, 2U, 1);
@@ -1282,7 +1266,7 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
         out_u8(&o, 0U);
     }
     if (o.oom || o.n != param_blocks * C3D_BLOCK || param_blocks > 255U) {
-        c3d_err(err, errlen, o.oom ? "out of memory" : "parameter section too large (%zu blocks)", param_blocks);
+        sim_err(err, errlen, o.oom ? "out of memory" : "parameter section too large (%zu blocks)", param_blocks);
         goto out;
     }
     o.b[2] = (unsigned char)param_blocks;
@@ -1303,11 +1287,11 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
 
     fp = fopen(path, "wb");
     if (fp == NULL) {
-        c3d_err(err, errlen, "cannot create %s", path);
+        sim_err(err, errlen, "cannot create %s", path);
         goto out;
     }
     if (fwrite(hdr, 1, sizeof hdr, fp) != sizeof hdr || fwrite(o.b, 1, o.n, fp) != o.n) {
-        c3d_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         goto out;
     }
     for (f = 0; f < nf; f++) {
@@ -1327,7 +1311,7 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
             }
         }
         if (n > 0 && fwrite(row, 16U, (size_t)n, fp) != (size_t)n) {
-            c3d_err(err, errlen, "write error on %s", path);
+            sim_err(err, errlen, "write error on %s", path);
             goto out;
         }
     }
@@ -1337,13 +1321,13 @@ int rec_write_c3d(const char *path, const rec_t *r, char *err, size_t errlen)
         size_t pad = (C3D_BLOCK - data_len % C3D_BLOCK) % C3D_BLOCK;
         static const unsigned char zeros[C3D_BLOCK];
         if (pad > 0 && fwrite(zeros, 1, pad, fp) != pad) {
-            c3d_err(err, errlen, "write error on %s", path);
+            sim_err(err, errlen, "write error on %s", path);
             goto out;
         }
     }
     if (fclose(fp) != 0) {
         fp = NULL;
-        c3d_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         goto out;
     }
     fp = NULL;

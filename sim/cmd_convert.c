@@ -8,21 +8,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "errfmt.h"
 #include "cli.h"
 #include "rec.h"
-
-/* The readers may already start their reason with "PATH: "; do not say it twice. */
-static const char *reason(const char *path, const char *err, const char *dflt)
-{
-    size_t n = strlen(path);
-    if (err == NULL || err[0] == 0) {
-        return dflt;
-    }
-    if (strncmp(err, path, n) == 0 && err[n] == ':' && err[n + 1] == ' ') {
-        return err + n + 2;
-    }
-    return err;
-}
 
 static void convert_help(FILE *f)
 {
@@ -101,7 +89,7 @@ int cmd_convert(int argc, char **argv)
         return 1;
     }
     if (rec_read_any(in, &r, err, sizeof err) != 0) {
-        cli_error("%s: %s", in, reason(in, err, "unreadable"));
+        cli_error("%s: %s", in, sim_reason(in, err, "unreadable"));
         rec_free(&r);
         return 1;
     }
@@ -116,7 +104,7 @@ int cmd_convert(int argc, char **argv)
         rec_make_z_up(&r, ax, sign);
     }
     if (rec_write_any(out, &r, err, sizeof err) != 0) {
-        cli_error("%s: %s", out, reason(out, err, "cannot write"));
+        cli_error("%s: %s", out, sim_reason(out, err, "cannot write"));
         rec_free(&r);
         (void)remove(out);
         return 1;

@@ -9,23 +9,11 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "errfmt.h"
 #include "cli.h"
 #include "rec.h"
 
 #define INFO_LABELS_SHOWN 8
-
-/* The readers may already start their reason with "PATH: "; do not say it twice. */
-static const char *reason(const char *path, const char *err, const char *dflt)
-{
-    size_t n = strlen(path);
-    if (err == NULL || err[0] == 0) {
-        return dflt;
-    }
-    if (strncmp(err, path, n) == 0 && err[n] == ':' && err[n + 1] == ' ') {
-        return err + n + 2;
-    }
-    return err;
-}
 
 static void info_help(FILE *f)
 {
@@ -109,7 +97,7 @@ int cmd_info(int argc, char **argv)
         return 1;
     }
     if (rec_read_any(path, &r, err, sizeof err) != 0) {
-        cli_error("%s: %s", path, reason(path, err, "unreadable"));
+        cli_error("%s: %s", path, sim_reason(path, err, "unreadable"));
         rec_free(&r);
         return 1;
     }

@@ -4,6 +4,7 @@
  * Layout in docs/formats.md.
  */
 #include "jointcsv.h"
+#include "errfmt.h"
 #include "rec.h"
 
 #include <math.h>
@@ -15,47 +16,30 @@
 #define JCSV_MAX_SAMPLES ((long)1 << 26) /* frames * joints */
 #define JCSV_CELL_MAX 63
 
-static void jc_err(char *err, size_t errlen, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void jc_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 int jcsv_open(jcsv_writer_t *w, const char *path, const char *const *names, int n_joints,
               char *err, size_t errlen)
 {
     int j;
     if (w == NULL) {
-        jc_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     w->f = NULL;
     w->n_joints = 0;
     if (path == NULL || n_joints < 0 || n_joints > JCSV_MAX_JOINTS ||
         (n_joints > 0 && names == NULL)) {
-        jc_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     for (j = 0; j < n_joints; j++) {
         if (names[j] == NULL || names[j][0] == '\0' || strpbrk(names[j], ",\r\n") != NULL) {
-            jc_err(err, errlen, "joint %d: empty name or name with a comma or line break", j);
+            sim_err(err, errlen, "joint %d: empty name or name with a comma or line break", j);
             return -1;
         }
     }
     w->f = fopen(path, "wb");
     if (w->f == NULL) {
-        jc_err(err, errlen, "cannot create %s", path);
+        sim_err(err, errlen, "cannot create %s", path);
         return -1;
     }
     w->n_joints = n_joints;
@@ -236,7 +220,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
     c.pos = 0;
     c.lineno = 0;
     if (!jc_line(&c, &s, &n) || jc_blank(s, n)) {
-        jc_err(err, errlen, "line 1: empty file, no header");
+        sim_err(err, errlen, "line 1: empty file, no header");
         return -1;
     }
     /* Header: count and check the columns. */
@@ -246,16 +230,16 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
         int col = 0;
         while (jc_field(&hs, &hn, &done, &f, &fn)) {
             if (col == 0 && !(fn == 5 && memcmp(f, "frame", 5) == 0)) {
-                jc_err(err, errlen, "line 1: first column must be 'frame'");
+                sim_err(err, errlen, "line 1: first column must be 'frame'");
                 return -1;
             }
             if (col == 1 && !(fn == 6 && memcmp(f, "time_s", 6) == 0)) {
-                jc_err(err, errlen, "line 1: second column must be 'time_s'");
+                sim_err(err, errlen, "line 1: second column must be 'time_s'");
                 return -1;
             }
             col++;
             if (col > 2 + 3 * JCSV_MAX_JOINTS) {
-                jc_err(err, errlen, "line 1: too many columns");
+                sim_err(err, errlen, "line 1: too many columns");
                 return -1;
             }
         }
@@ -264,7 +248,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
             col--;
         }
         if (col < 2 || (col - 2) % 3 != 0) {
-            jc_err(err, errlen, "line 1: %d columns; expected frame,time_s and x,y,z per joint",
+            sim_err(err, errlen, "line 1: %d columns; expected frame,time_s and x,y,z per joint",
                    col);
             return -1;
         }
@@ -273,7 +257,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
     out->n_joints = (ncol - 2) / 3;
     out->names = calloc(out->n_joints > 0 ? (size_t)out->n_joints : 1U, name_cap);
     if (out->names == NULL) {
-        jc_err(err, errlen, "out of memory");
+        sim_err(err, errlen, "out of memory");
         return -1;
     }
     done = 0;
@@ -285,11 +269,11 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
             static const char ax[3] = {'x', 'y', 'z'};
             if (!jc_field(&s, &n, &done, &f, &fn) || fn < 3 || f[fn - 2] != '.' ||
                 f[fn - 1] != ax[k]) {
-                jc_err(err, errlen, "line 1: column %d must be <joint>.%c", 3 + 3 * j + k, ax[k]);
+                sim_err(err, errlen, "line 1: column %d must be <joint>.%c", 3 + 3 * j + k, ax[k]);
                 return -1;
             }
             if (fn - 2 >= name_cap || memchr(f, '\0', fn) != NULL) {
-                jc_err(err, errlen, "line 1: joint name too long in column %d", 3 + 3 * j + k);
+                sim_err(err, errlen, "line 1: joint name too long in column %d", 3 + 3 * j + k);
                 return -1;
             }
             if (k == 0) {
@@ -297,7 +281,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
                 out->names[j][fn - 2] = '\0';
             } else if (strlen(out->names[j]) != fn - 2 ||
                        memcmp(out->names[j], f, fn - 2) != 0) {
-                jc_err(err, errlen, "line 1: column %d does not belong to joint '%s'",
+                sim_err(err, errlen, "line 1: column %d does not belong to joint '%s'",
                        3 + 3 * j + k, out->names[j]);
                 return -1;
             }
@@ -312,7 +296,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
         }
     }
     if (out->n_joints > 0 && rows > JCSV_MAX_SAMPLES / out->n_joints) {
-        jc_err(err, errlen, "too many rows (%ld)", rows);
+        sim_err(err, errlen, "too many rows (%ld)", rows);
         return -1;
     }
     out->frame = malloc((size_t)(rows > 0 ? rows : 1) * sizeof *out->frame);
@@ -320,7 +304,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
     out->xyz = malloc((size_t)(rows > 0 ? rows : 1) * (size_t)(out->n_joints > 0 ? out->n_joints : 1) *
                       3U * sizeof *out->xyz);
     if (out->frame == NULL || out->time_s == NULL || out->xyz == NULL) {
-        jc_err(err, errlen, "out of memory");
+        sim_err(err, errlen, "out of memory");
         return -1;
     }
     c.pos = data_pos;
@@ -338,17 +322,17 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
                 if (fn == 0 && done) {
                     break; /* trailing comma */
                 }
-                jc_err(err, errlen, "line %ld: more than %d columns", c.lineno, ncol);
+                sim_err(err, errlen, "line %ld: more than %d columns", c.lineno, ncol);
                 return -1;
             }
             res = jc_num(f, fn, &v);
             if (res < 0) {
-                jc_err(err, errlen, "line %ld: column %d is not a number", c.lineno, col + 1);
+                sim_err(err, errlen, "line %ld: column %d is not a number", c.lineno, col + 1);
                 return -1;
             }
             if (col == 0) {
                 if (res != 1 || !(v > -1e15 && v < 1e15)) {
-                    jc_err(err, errlen, "line %ld: missing or bad frame number", c.lineno);
+                    sim_err(err, errlen, "line %ld: missing or bad frame number", c.lineno);
                     return -1;
                 }
                 out->frame[row] = (long)v;
@@ -361,7 +345,7 @@ static int jc_parse(const char *b, size_t len, jcsv_t *out, char *err, size_t er
             col++;
         }
         if (col != ncol) {
-            jc_err(err, errlen, "line %ld: %d columns, header has %d", c.lineno, col, ncol);
+            sim_err(err, errlen, "line %ld: %d columns, header has %d", c.lineno, col, ncol);
             return -1;
         }
         /* A joint is present only with all three coordinates finite. */
@@ -382,7 +366,7 @@ int jcsv_read(const char *path, jcsv_t *out, char *err, size_t errlen)
     unsigned char *buf = NULL;
     size_t len = 0;
     if (out == NULL) {
-        jc_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     memset(out, 0, sizeof *out);

@@ -4,6 +4,7 @@
  * matching writer, and model_load_any (built-in name first, else a file).
  */
 #include "modelfile.h"
+#include "errfmt.h"
 #include "rec.h"
 
 #include <ctype.h>
@@ -17,23 +18,6 @@
 #define MF_FILE_MAX ((size_t)1 << 20) /* a model file is small: 1 MiB cap */
 
 static const double MF_PI = 3.14159265358979323846;
-
-static void mf_err(char *err, size_t errlen, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void mf_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 static const char *const mf_roles[] = {"trunk", "neck", "head", "forelimb",
                                        "hindlimb", "tail", "other"};
@@ -52,20 +36,20 @@ static int mf_name(mf_state_t *st, const char *tok, const char *what, char *dst)
 {
     size_t n = strlen(tok), i;
     if (n >= SK_NAME_LEN) {
-        mf_err(st->err, st->errlen, "line %ld: %s name too long (%zu characters, at most %u)",
+        sim_err(st->err, st->errlen, "line %ld: %s name too long (%zu characters, at most %u)",
                st->line, what, n, (unsigned)(SK_NAME_LEN - 1U));
         return -1;
     }
     for (i = 0; i < n; i++) {
         unsigned char ch = (unsigned char)tok[i];
         if (!(isalnum(ch) || ch == '_' || ch == '.' || ch == '-' || ch == ':')) {
-            mf_err(st->err, st->errlen, "line %ld: bad character in %s name '%s'", st->line,
+            sim_err(st->err, st->errlen, "line %ld: bad character in %s name '%s'", st->line,
                    what, tok);
             return -1;
         }
     }
     if (n == 0 || strcmp(tok, "-") == 0) {
-        mf_err(st->err, st->errlen, "line %ld: missing %s name", st->line, what);
+        sim_err(st->err, st->errlen, "line %ld: missing %s name", st->line, what);
         return -1;
     }
     memcpy(dst, tok, n + 1);
@@ -77,17 +61,17 @@ static int mf_num(mf_state_t *st, char **tok, int ntok, int i, const char *what,
 {
     char *end;
     if (i >= ntok) {
-        mf_err(st->err, st->errlen, "line %ld: missing number for '%s'", st->line, what);
+        sim_err(st->err, st->errlen, "line %ld: missing number for '%s'", st->line, what);
         return -1;
     }
     *v = strtod(tok[i], &end);
     if (end == tok[i] || *end != '\0') {
-        mf_err(st->err, st->errlen, "line %ld: '%s' is not a number (for '%s')", st->line,
+        sim_err(st->err, st->errlen, "line %ld: '%s' is not a number (for '%s')", st->line,
                tok[i], what);
         return -1;
     }
     if (!isfinite(*v) || fabs(*v) > 1e6) {
-        mf_err(st->err, st->errlen, "line %ld: '%s' is not a finite number in range (for '%s')",
+        sim_err(st->err, st->errlen, "line %ld: '%s' is not a finite number in range (for '%s')",
                st->line, tok[i], what);
         return -1;
     }
@@ -114,7 +98,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
     int i, have_parent = 0, have_offset = 0, have_end = 0, have_radius = 0;
     int32_t idx;
     if (m->n_segments >= SK_MAX_SEGMENTS) {
-        mf_err(st->err, st->errlen, "line %ld: more than %u segments", st->line,
+        sim_err(st->err, st->errlen, "line %ld: more than %u segments", st->line,
                (unsigned)SK_MAX_SEGMENTS);
         return -1;
     }
@@ -124,21 +108,21 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
     s->lim_lo_rad = sk_vec3(-SK_LIMIT_FREE_RAD, -SK_LIMIT_FREE_RAD, -SK_LIMIT_FREE_RAD);
     s->lim_hi_rad = sk_vec3(SK_LIMIT_FREE_RAD, SK_LIMIT_FREE_RAD, SK_LIMIT_FREE_RAD);
     if (ntok < 2) {
-        mf_err(st->err, st->errlen, "line %ld: missing segment name", st->line);
+        sim_err(st->err, st->errlen, "line %ld: missing segment name", st->line);
         return -1;
     }
     if (mf_name(st, tok[1], "segment", s->name) != 0) {
         return -1;
     }
     if (sk_model_find_segment(m, s->name) >= 0) {
-        mf_err(st->err, st->errlen, "line %ld: duplicate segment '%s'", st->line, s->name);
+        sim_err(st->err, st->errlen, "line %ld: duplicate segment '%s'", st->line, s->name);
         return -1;
     }
     for (i = 2; i < ntok;) {
         const char *k = tok[i];
         if (strcmp(k, "parent") == 0) {
             if (i + 1 >= ntok) {
-                mf_err(st->err, st->errlen, "line %ld: missing parent name", st->line);
+                sim_err(st->err, st->errlen, "line %ld: missing parent name", st->line);
                 return -1;
             }
             if (strcmp(tok[i + 1], "-") == 0) {
@@ -146,7 +130,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
             } else {
                 idx = sk_model_find_segment(m, tok[i + 1]);
                 if (idx < 0) {
-                    mf_err(st->err, st->errlen,
+                    sim_err(st->err, st->errlen,
                            "line %ld: unknown parent '%.*s' (a parent must be defined before "
                            "its children)",
                            st->line, (int)SK_NAME_LEN, tok[i + 1]);
@@ -174,7 +158,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
                 return -1;
             }
             if (!(r > 0.0 && r < 10.0)) {
-                mf_err(st->err, st->errlen, "line %ld: radius must be in (0, 10) m", st->line);
+                sim_err(st->err, st->errlen, "line %ld: radius must be in (0, 10) m", st->line);
                 return -1;
             }
             s->radius_m = (float)r;
@@ -188,14 +172,14 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
                     return -1;
                 }
                 if (fabs(v[a]) > 360.0) {
-                    mf_err(st->err, st->errlen, "line %ld: limit %g outside [-360, 360] degrees",
+                    sim_err(st->err, st->errlen, "line %ld: limit %g outside [-360, 360] degrees",
                            st->line, v[a]);
                     return -1;
                 }
             }
             for (a = 0; a < 3; a++) {
                 if (v[a] > v[a + 3]) {
-                    mf_err(st->err, st->errlen, "line %ld: limits: low %g above high %g",
+                    sim_err(st->err, st->errlen, "line %ld: limits: low %g above high %g",
                            st->line, v[a], v[a + 3]);
                     return -1;
                 }
@@ -208,7 +192,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
         } else if (strcmp(k, "role") == 0) {
             int r, found = -1;
             if (i + 1 >= ntok) {
-                mf_err(st->err, st->errlen, "line %ld: missing role", st->line);
+                sim_err(st->err, st->errlen, "line %ld: missing role", st->line);
                 return -1;
             }
             for (r = 0; r < (int)(sizeof mf_roles / sizeof mf_roles[0]); r++) {
@@ -217,7 +201,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
                 }
             }
             if (found < 0) {
-                mf_err(st->err, st->errlen,
+                sim_err(st->err, st->errlen,
                        "line %ld: unknown role '%.*s' (trunk neck head forelimb hindlimb tail "
                        "other)",
                        st->line, 32, tok[i + 1]);
@@ -227,7 +211,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
             i += 2;
         } else if (strcmp(k, "side") == 0) {
             if (i + 1 >= ntok) {
-                mf_err(st->err, st->errlen, "line %ld: missing side", st->line);
+                sim_err(st->err, st->errlen, "line %ld: missing side", st->line);
                 return -1;
             }
             if (strcmp(tok[i + 1], "left") == 0) {
@@ -237,7 +221,7 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
             } else if (strcmp(tok[i + 1], "mid") == 0) {
                 s->side = 0;
             } else {
-                mf_err(st->err, st->errlen, "line %ld: side must be left, right or mid",
+                sim_err(st->err, st->errlen, "line %ld: side must be left, right or mid",
                        st->line);
                 return -1;
             }
@@ -248,31 +232,31 @@ static int mf_segment(mf_state_t *st, char **tok, int ntok)
                 return -1;
             }
             if (!(lv >= 0.0 && lv <= 3.0) || lv != floor(lv)) {
-                mf_err(st->err, st->errlen, "line %ld: level must be 0, 1, 2 or 3", st->line);
+                sim_err(st->err, st->errlen, "line %ld: level must be 0, 1, 2 or 3", st->line);
                 return -1;
             }
             s->limb_level = (uint8_t)lv;
             i += 2;
         } else {
-            mf_err(st->err, st->errlen, "line %ld: unknown segment field '%.*s'", st->line, 32,
+            sim_err(st->err, st->errlen, "line %ld: unknown segment field '%.*s'", st->line, 32,
                    k);
             return -1;
         }
     }
     if (!have_parent || !have_offset || !have_end || !have_radius) {
-        mf_err(st->err, st->errlen, "line %ld: segment '%s' needs %s", st->line, s->name,
+        sim_err(st->err, st->errlen, "line %ld: segment '%s' needs %s", st->line, s->name,
                !have_parent ? "parent" : !have_offset ? "offset X Y Z"
                                        : !have_end    ? "end X Y Z"
                                                       : "radius R");
         return -1;
     }
     if (m->n_segments == 0 && s->parent != -1) {
-        mf_err(st->err, st->errlen, "line %ld: the first segment is the root: 'parent -'",
+        sim_err(st->err, st->errlen, "line %ld: the first segment is the root: 'parent -'",
                st->line);
         return -1;
     }
     if (m->n_segments > 0 && s->parent < 0) {
-        mf_err(st->err, st->errlen, "line %ld: only the first segment may have 'parent -'",
+        sim_err(st->err, st->errlen, "line %ld: only the first segment may have 'parent -'",
                st->line);
         return -1;
     }
@@ -286,12 +270,12 @@ static int mf_joint(mf_state_t *st, char **tok, int ntok)
     sk_joint_t *j;
     int32_t seg;
     if (m->n_joints >= SK_MAX_JOINTS) {
-        mf_err(st->err, st->errlen, "line %ld: more than %u joints", st->line,
+        sim_err(st->err, st->errlen, "line %ld: more than %u joints", st->line,
                (unsigned)SK_MAX_JOINTS);
         return -1;
     }
     if (ntok != 6) {
-        mf_err(st->err, st->errlen, "line %ld: expected 'joint NAME SEGMENT X Y Z'", st->line);
+        sim_err(st->err, st->errlen, "line %ld: expected 'joint NAME SEGMENT X Y Z'", st->line);
         return -1;
     }
     j = &m->joint[m->n_joints];
@@ -300,12 +284,12 @@ static int mf_joint(mf_state_t *st, char **tok, int ntok)
         return -1;
     }
     if (sk_model_find_joint(m, j->name) >= 0) {
-        mf_err(st->err, st->errlen, "line %ld: duplicate joint '%s'", st->line, j->name);
+        sim_err(st->err, st->errlen, "line %ld: duplicate joint '%s'", st->line, j->name);
         return -1;
     }
     seg = sk_model_find_segment(m, tok[2]);
     if (seg < 0) {
-        mf_err(st->err, st->errlen, "line %ld: joint '%s' on unknown segment '%.*s'", st->line,
+        sim_err(st->err, st->errlen, "line %ld: joint '%s' on unknown segment '%.*s'", st->line,
                j->name, (int)SK_NAME_LEN, tok[2]);
         return -1;
     }
@@ -335,7 +319,7 @@ static int mf_line(mf_state_t *st, char *line)
             break;
         }
         if (ntok >= MF_TOK_MAX) {
-            mf_err(st->err, st->errlen, "line %ld: too many fields", st->line);
+            sim_err(st->err, st->errlen, "line %ld: too many fields", st->line);
             return -1;
         }
         tok[ntok++] = p;
@@ -351,11 +335,11 @@ static int mf_line(mf_state_t *st, char *line)
     }
     if (strcmp(tok[0], "model") == 0) {
         if (st->have_model) {
-            mf_err(st->err, st->errlen, "line %ld: 'model' given twice", st->line);
+            sim_err(st->err, st->errlen, "line %ld: 'model' given twice", st->line);
             return -1;
         }
         if (ntok != 2) {
-            mf_err(st->err, st->errlen, "line %ld: expected 'model NAME'", st->line);
+            sim_err(st->err, st->errlen, "line %ld: expected 'model NAME'", st->line);
             return -1;
         }
         if (mf_name(st, tok[1], "model", m->name) != 0) {
@@ -366,7 +350,7 @@ static int mf_line(mf_state_t *st, char *line)
     }
     if (strcmp(tok[0], "body") == 0) {
         if (ntok != 2) {
-            mf_err(st->err, st->errlen, "line %ld: expected 'body quadruped|biped'", st->line);
+            sim_err(st->err, st->errlen, "line %ld: expected 'body quadruped|biped'", st->line);
             return -1;
         }
         if (strcmp(tok[1], "quadruped") == 0) {
@@ -374,7 +358,7 @@ static int mf_line(mf_state_t *st, char *line)
         } else if (strcmp(tok[1], "biped") == 0) {
             m->body = (uint32_t)SK_BODY_BIPED;
         } else {
-            mf_err(st->err, st->errlen, "line %ld: body must be quadruped or biped", st->line);
+            sim_err(st->err, st->errlen, "line %ld: body must be quadruped or biped", st->line);
             return -1;
         }
         st->have_body = 1;
@@ -383,14 +367,14 @@ static int mf_line(mf_state_t *st, char *line)
     if (strcmp(tok[0], "height") == 0) {
         double h;
         if (ntok != 2) {
-            mf_err(st->err, st->errlen, "line %ld: expected 'height METRES'", st->line);
+            sim_err(st->err, st->errlen, "line %ld: expected 'height METRES'", st->line);
             return -1;
         }
         if (mf_num(st, tok, ntok, 1, "height", &h) != 0) {
             return -1;
         }
         if (!(h > 0.001 && h < 100.0)) {
-            mf_err(st->err, st->errlen, "line %ld: height must be in (0.001, 100) m", st->line);
+            sim_err(st->err, st->errlen, "line %ld: height must be in (0.001, 100) m", st->line);
             return -1;
         }
         m->height_m = (float)h;
@@ -403,7 +387,7 @@ static int mf_line(mf_state_t *st, char *line)
     if (strcmp(tok[0], "joint") == 0) {
         return mf_joint(st, tok, ntok);
     }
-    mf_err(st->err, st->errlen, "line %ld: unknown keyword '%.*s' (model body height segment "
+    sim_err(st->err, st->errlen, "line %ld: unknown keyword '%.*s' (model body height segment "
                                 "joint)",
            st->line, 32, tok[0]);
     return -1;
@@ -453,16 +437,16 @@ int modelfile_parse(const char *text, size_t len, sk_model_t *out, char *err, si
     char line[MF_LINE_MAX + 1];
     sk_status_t vs;
     if (out == NULL || (text == NULL && len > 0)) {
-        mf_err(err, errlen, "line 0: bad arguments");
+        sim_err(err, errlen, "line 0: bad arguments");
         return -1;
     }
     if (len > MF_FILE_MAX) {
-        mf_err(err, errlen, "line 0: model text too large (%zu bytes)", len);
+        sim_err(err, errlen, "line 0: model text too large (%zu bytes)", len);
         return -1;
     }
     m = (sk_model_t *)calloc(1, sizeof *m);
     if (m == NULL) {
-        mf_err(err, errlen, "line 0: out of memory");
+        sim_err(err, errlen, "line 0: out of memory");
         return -1;
     }
     memset(&st, 0, sizeof st);
@@ -483,7 +467,7 @@ int modelfile_parse(const char *text, size_t len, sk_model_t *out, char *err, si
         }
         st.line++;
         if (n > MF_LINE_MAX) {
-            mf_err(err, errlen, "line %ld: line too long (more than %d characters)", st.line,
+            sim_err(err, errlen, "line %ld: line too long (more than %d characters)", st.line,
                    MF_LINE_MAX);
             free(m);
             return -1;
@@ -500,7 +484,7 @@ int modelfile_parse(const char *text, size_t len, sk_model_t *out, char *err, si
                     if (hash != NULL && (size_t)(hash - line) < i && ch >= 0x80) {
                         continue;
                     }
-                    mf_err(err, errlen, "line %ld: unexpected byte 0x%02x", st.line, ch);
+                    sim_err(err, errlen, "line %ld: unexpected byte 0x%02x", st.line, ch);
                     free(m);
                     return -1;
                 }
@@ -512,7 +496,7 @@ int modelfile_parse(const char *text, size_t len, sk_model_t *out, char *err, si
         }
     }
     if (!st.have_model || !st.have_body || !st.have_height || m->n_segments == 0) {
-        mf_err(err, errlen, "line %ld: incomplete model: missing %s", st.line,
+        sim_err(err, errlen, "line %ld: incomplete model: missing %s", st.line,
                !st.have_model ? "'model NAME'" : !st.have_body ? "'body quadruped|biped'"
                                              : !st.have_height ? "'height METRES'"
                                                                : "segments");
@@ -524,7 +508,7 @@ int modelfile_parse(const char *text, size_t len, sk_model_t *out, char *err, si
     }
     vs = sk_model_validate(m);
     if (vs != SK_OK) {
-        mf_err(err, errlen, "line %ld: model does not validate (%s)", st.line, sk_status_str(vs));
+        sim_err(err, errlen, "line %ld: model does not validate (%s)", st.line, sk_status_str(vs));
         free(m);
         return -1;
     }
@@ -540,7 +524,7 @@ int modelfile_load(const char *path, sk_model_t *out, char *err, size_t errlen)
     int rc;
     char e2[200];
     if (rec_slurp(path, &buf, &len, e2, sizeof e2) != 0) {
-        mf_err(err, errlen, "%s: %s", path != NULL ? path : "(null)", e2);
+        sim_err(err, errlen, "%s: %s", path != NULL ? path : "(null)", e2);
         return -1;
     }
     rc = modelfile_parse((const char *)buf, len, out, err, errlen);
@@ -588,17 +572,17 @@ int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t err
     uint32_t i;
     sk_status_t vs;
     if (path == NULL || m == NULL) {
-        mf_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     vs = sk_model_validate(m);
     if (vs != SK_OK) {
-        mf_err(err, errlen, "model does not validate (%s)", sk_status_str(vs));
+        sim_err(err, errlen, "model does not validate (%s)", sk_status_str(vs));
         return -1;
     }
     f = fopen(path, "wb");
     if (f == NULL) {
-        mf_err(err, errlen, "cannot create %s", path);
+        sim_err(err, errlen, "cannot create %s", path);
         return -1;
     }
     fprintf(f, "# skeltrack model file (docs/model-format.md). Metres; limits in degrees.\n");
@@ -643,11 +627,11 @@ int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t err
     }
     if (ferror(f)) {
         fclose(f);
-        mf_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         return -1;
     }
     if (fclose(f) != 0) {
-        mf_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         return -1;
     }
     return 0;
@@ -657,7 +641,7 @@ int model_load_any(const char *name_or_path, sk_model_t *out, char *err, size_t 
 {
     const sk_model_t *b;
     if (name_or_path == NULL || out == NULL) {
-        mf_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     b = sk_model_builtin(name_or_path);

@@ -9,6 +9,7 @@
  * NUL-terminated copy of the input, every loop is bounded by the input size,
  * and sizes are capped before anything is allocated.
  */
+#include "errfmt.h"
 #include "rec.h"
 
 #include <ctype.h>
@@ -22,23 +23,6 @@
 #define TRC_MAX_POINTS 65536
 #define TRC_MAX_SAMPLES ((long)1 << 26)   /* frames * points (768 MiB of floats) */
 #define TRC_CELL_MAX 63                   /* longest numeric cell accepted */
-
-static void trc_err(char *err, size_t errlen, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-
-static void trc_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    if (err == NULL || errlen == 0) {
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* A line of the private copy: [s, s + n), without the line terminator. */
 typedef struct {
@@ -268,18 +252,18 @@ static int trc_parse_header(trc_cur_t *c, trc_hdr_t *h, char *err, size_t errlen
     h->scale = 0.001;
     strcpy(h->units, "mm");
     if (!trc_next_line(c, &l1)) {
-        trc_err(err, errlen, "empty input");
+        sim_err(err, errlen, "empty input");
         return -1;
     }
     pos = 0;
     if (!trc_token(&l1, &pos, &t, &tn) || !trc_tok_eq(t, tn, "PathFileType")) {
-        trc_err(err, errlen, "line 1: not a TRC file (no PathFileType)");
+        sim_err(err, errlen, "line 1: not a TRC file (no PathFileType)");
         return -1;
     }
     h->unidentified_name = trc_ci_contains(l1.s, l1.n, "unidentified") ||
                            trc_ci_contains(l1.s, l1.n, "unlabeled");
     if (!trc_next_line(c, &l2) || !trc_next_line(c, &l3)) {
-        trc_err(err, errlen, "truncated header (need key and value lines)");
+        sim_err(err, errlen, "truncated header (need key and value lines)");
         return -1;
     }
     pos = 0;
@@ -289,7 +273,7 @@ static int trc_parse_header(trc_cur_t *c, trc_hdr_t *h, char *err, size_t errlen
         nk++;
     }
     if (nk == 0 || !trc_tok_eq(keys[0], keyn[0], "DataRate")) {
-        trc_err(err, errlen, "line 2: expected header keys starting with DataRate");
+        sim_err(err, errlen, "line 2: expected header keys starting with DataRate");
         return -1;
     }
     h->data_rate = -1.0;
@@ -303,7 +287,7 @@ static int trc_parse_header(trc_cur_t *c, trc_hdr_t *h, char *err, size_t errlen
         int isnum = trc_num(t, tn, &v);
         if (trc_tok_eq(keys[nv], keyn[nv], "Units")) {
             if (tn == 0 || tn >= sizeof h->units) {
-                trc_err(err, errlen, "line 3: bad Units");
+                sim_err(err, errlen, "line 3: bad Units");
                 return -1;
             }
             memcpy(h->units, t, tn);
@@ -315,7 +299,7 @@ static int trc_parse_header(trc_cur_t *c, trc_hdr_t *h, char *err, size_t errlen
             } else if (trc_tok_eq(t, tn, "cm")) {
                 h->scale = 0.01;
             } else {
-                trc_err(err, errlen, "line 3: unsupported Units '%s' (mm, cm, m)", h->units);
+                sim_err(err, errlen, "line 3: unsupported Units '%s' (mm, cm, m)", h->units);
                 return -1;
             }
         } else if (isnum == 1) {
@@ -335,7 +319,7 @@ static int trc_parse_header(trc_cur_t *c, trc_hdr_t *h, char *err, size_t errlen
         if (h->camera_rate > 0.0 && isfinite(h->camera_rate) && h->camera_rate <= 1e7) {
             h->data_rate = h->camera_rate;
         } else {
-            trc_err(err, errlen, "line 3: missing or bad DataRate");
+            sim_err(err, errlen, "line 3: missing or bad DataRate");
             return -1;
         }
     }
@@ -358,21 +342,21 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
     int subject_set = 0, subject_same = 1;
 
     if (r == NULL) {
-        trc_err(err, errlen, "bad arguments");
+        sim_err(err, errlen, "bad arguments");
         return -1;
     }
     memset(r, 0, sizeof *r);
     if (buf == NULL || len == 0) {
-        trc_err(err, errlen, "empty input");
+        sim_err(err, errlen, "empty input");
         return -1;
     }
     if (len > TRC_MAX_BYTES) {
-        trc_err(err, errlen, "file too large (%zu bytes)", len);
+        sim_err(err, errlen, "file too large (%zu bytes)", len);
         return -1;
     }
     copy = (char *)malloc(len + 1);
     if (copy == NULL) {
-        trc_err(err, errlen, "out of memory");
+        sim_err(err, errlen, "out of memory");
         return -1;
     }
     memcpy(copy, buf, len);
@@ -388,13 +372,13 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
     }
     /* Line 4: Frame# Time labels. */
     if (!trc_next_line(&c, &l4)) {
-        trc_err(err, errlen, "truncated header (no marker label line)");
+        sim_err(err, errlen, "truncated header (no marker label line)");
         free(copy);
         return -1;
     }
     trc_fields_init(&it, &l4);
     if (!trc_field(&it, &f, &fn) || fn < 5 || strncmp(f, "Frame", 5) != 0) {
-        trc_err(err, errlen, "line %ld: expected 'Frame#' label line", l4.lineno);
+        sim_err(err, errlen, "line %ld: expected 'Frame#' label line", l4.lineno);
         free(copy);
         return -1;
     }
@@ -424,12 +408,12 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
         n_points = n_coords / 3;
     }
     if (n_points <= 0) {
-        trc_err(err, errlen, "line %ld: no markers", l4.lineno);
+        sim_err(err, errlen, "line %ld: no markers", l4.lineno);
         free(copy);
         return -1;
     }
     if (n_points > TRC_MAX_POINTS) {
-        trc_err(err, errlen, "too many markers (%d)", n_points);
+        sim_err(err, errlen, "too many markers (%d)", n_points);
         free(copy);
         return -1;
     }
@@ -441,7 +425,7 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
             continue;
         }
         if (!trc_is_data_row(&ln)) {
-            trc_err(err, errlen, "line %ld: data row does not start with a frame number",
+            sim_err(err, errlen, "line %ld: data row does not start with a frame number",
                     ln.lineno);
             free(copy);
             return -1;
@@ -449,24 +433,24 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
         n_rows++;
     }
     if (n_rows == 0) {
-        trc_err(err, errlen, "no data rows");
+        sim_err(err, errlen, "no data rows");
         free(copy);
         return -1;
     }
     if (n_rows > TRC_MAX_SAMPLES / n_points) {
-        trc_err(err, errlen, "recording too large (%ld frames x %d markers)", n_rows, n_points);
+        sim_err(err, errlen, "recording too large (%ld frames x %d markers)", n_rows, n_points);
         free(copy);
         return -1;
     }
     if (rec_alloc(r, n_points, n_rows) != 0) {
-        trc_err(err, errlen, "out of memory (%ld frames x %d markers)", n_rows, n_points);
+        sim_err(err, errlen, "out of memory (%ld frames x %d markers)", n_rows, n_points);
         free(copy);
         memset(r, 0, sizeof *r);
         return -1;
     }
     r->time_s = (double *)malloc((size_t)n_rows * sizeof(double));
     if (r->time_s == NULL) {
-        trc_err(err, errlen, "out of memory");
+        sim_err(err, errlen, "out of memory");
         rec_free(r);
         free(copy);
         return -1;
@@ -554,7 +538,7 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
             if (res == 1 && isfinite(v)) {
                 t = v;
             } else if (res < 0) {
-                trc_err(err, errlen, "line %ld: bad time value", ln.lineno);
+                sim_err(err, errlen, "line %ld: bad time value", ln.lineno);
                 goto fail;
             }
         }
@@ -567,7 +551,7 @@ int rec_read_trc_mem(const char *buf, size_t len, rec_t *r, char *err, size_t er
                 if (trc_field(&it, &f, &fn)) {
                     res = trc_num(f, fn, &v);
                     if (res < 0) {
-                        trc_err(err, errlen, "line %ld: bad number in column %d", ln.lineno,
+                        sim_err(err, errlen, "line %ld: bad number in column %d", ln.lineno,
                                 3 + 3 * p + k);
                         goto fail;
                     }
@@ -656,13 +640,13 @@ int rec_write_trc(const char *path, const rec_t *r, char *err, size_t errlen)
     double rate;
     if (path == NULL || r == NULL || r->n_points <= 0 || r->n_frames < 0 ||
         (r->n_frames > 0 && (r->xyz == NULL || r->points == NULL))) {
-        trc_err(err, errlen, "nothing to write");
+        sim_err(err, errlen, "nothing to write");
         return -1;
     }
     rate = (r->rate_hz > 0.0 && isfinite(r->rate_hz)) ? r->rate_hz : 100.0;
     f = fopen(path, "wb");
     if (f == NULL) {
-        trc_err(err, errlen, "cannot create %s", path);
+        sim_err(err, errlen, "cannot create %s", path);
         return -1;
     }
     base = strrchr(path, '/');
@@ -705,11 +689,11 @@ int rec_write_trc(const char *path, const rec_t *r, char *err, size_t errlen)
     }
     if (ferror(f)) {
         fclose(f);
-        trc_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         return -1;
     }
     if (fclose(f) != 0) {
-        trc_err(err, errlen, "write error on %s", path);
+        sim_err(err, errlen, "write error on %s", path);
         return -1;
     }
     return 0;

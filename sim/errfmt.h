@@ -1,0 +1,20 @@
+/*
+ * errfmt.h - the one-line error messages of the host tools.
+ */
+#ifndef SKELTRACK_SIM_ERRFMT_H
+#define SKELTRACK_SIM_ERRFMT_H
+
+#include <stddef.h>
+
+/* printf into err (errlen bytes, may be NULL/0: then nothing). */
+void sim_err(char *err, size_t errlen, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* A reader's reason without a leading "PATH: " (the caller prints the path
+ * itself); dflt when err is empty. */
+const char *sim_reason(const char *path, const char *err, const char *dflt);
+
+#endif
