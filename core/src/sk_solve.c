@@ -453,7 +453,8 @@ static sk_status_t solve_core(const sk_model_t *m, const sk_solve_params_t *p, c
             }
             cs = sk_linalg_spd_solve(w->fac, n, w->dx, w->dx);
             if (cs == SK_OK) {
-                /* the decrease the quadratic model predicts for this step */
+                /* the decrease of f/2 the quadratic model predicts for this step
+                 * (g is half the gradient of f); compared with a share of f */
                 float pred = predicted_decrease(w->jtj, w->g, w->dx, n);
                 if (!(pred > (p->tol_cost_rel * cost)) || !(pred > LM_PRED_ABS_MIN)) {
                     converged = true; /* nothing left worth a step at float precision */

@@ -80,10 +80,11 @@ void sk_solve_params_default(sk_solve_params_t *p);
  *   pose   in: start; out: result (always a finite pose with unit quaternions)
  *   w      work area
  *   info   out, may be NULL
- * Returns SK_OK, SK_E_ARG, SK_E_DIM (n_tg > SK_MAX_TARGETS or a bad segment),
+ * Returns SK_OK (converged, or no damped step lowers the cost any more),
+ * SK_E_ARG, SK_E_DIM (n_tg > SK_MAX_TARGETS or a bad segment),
  * SK_E_NONFINITE (non-finite target or start; the start pose is kept),
- * SK_E_NOCONV (iteration cap hit; the best pose found is returned),
- * SK_E_SINGULAR (normal equations not SPD at every damping; best pose kept).
+ * SK_E_NOCONV (iteration cap hit; the best pose found is returned).
+ * A factorization that fails at some damping only raises the damping.
  */
 sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
                           uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
