@@ -19,6 +19,7 @@ static const cmd_t cmds[] = {
     {"models", cmd_models, "[NAME|FILE]        the built-in skeleton models, their segments and joints"},
     {"synth", cmd_synth, "--model M ...        synthetic recording with ground truth"},
     {"track", cmd_track, "--model M --in REC  label and solve a recording online"},
+    {"eval-init", cmd_evalinit, "--model M --method kmeans|tpose --in REC --truth T.csv  initialization alone, Table II"},
     {"bench", cmd_bench, "[--quick]            measure the tracker on this machine"},
 };
 

@@ -310,7 +310,8 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     prm.update = o->update != 0;
     prm.height_m = (float)o->height_m;
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
-    else if (strcmp(o->init, "kmeans") == 0 || strcmp(o->init, "posedb") == 0) {
+    else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;
+    else if (strcmp(o->init, "posedb") == 0) {
         snprintf(err, errlen, "--init %s: this start is not built yet (use tpose or oracle)", o->init);
         goto done;
     } else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;

@@ -34,6 +34,10 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
  * *pose. SK_E_CANNOT_INIT when the frame does not show a standing subject. */
 sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose);
 
+/* sk_init_kmeans.c: quadruped k-means start (paper IV-B); fills t->model (scaled)
+ * and *pose. SK_E_CANNOT_INIT when the frame does not show a standing quadruped. */
+sk_status_t sk_init_kmeans(sk_tracker_t *t, sk_pose_t *pose);
+
 /* sk_tracker.c: fit targets to the pose with the tracker's solver. */
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
                              sk_solve_info_t *info);

@@ -238,8 +238,11 @@ static sk_status_t run_init(sk_tracker_t *t, sk_pose_t *pose)
             }
         }
         break;
+    case SK_INIT_KMEANS:
+        st = sk_init_kmeans(t, pose);
+        break;
     default:
-        /* k-means and pose-database starts are separate modules */
+        /* the pose-database start is a separate module */
         st = SK_E_CANNOT_INIT;
         break;
     }

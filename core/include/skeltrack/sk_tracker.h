@@ -192,6 +192,8 @@ typedef struct {
     sk_pose_t pose;
     sk_model_t best_model;
     float best_rms_m;   /* fit RMS of the last standing-start attempt */
+    sk_vec3_t km_pts[SK_MAX_OBS];  /* k-means start: the points below the centre of mass */
+    uint8_t km_assign[SK_MAX_OBS]; /* k-means start: their clusters */
 } sk_init_work_t;
 
 typedef struct {

@@ -1,0 +1,287 @@
+/*
+ * cmd_evalinit.c - `skeltrack eval-init`: an initialization method alone on
+ * every N-th frame of a recording (a fresh tracker per frame, the frame's
+ * present points shuffled as `track` does), scored against truth joints.
+ *
+ * The measure is the paper's: for the sheep (a model with *_hoof joints) the
+ * mean distance of the four hoof joints to the truth (Table II); for other
+ * models the mean distance over all joints (Table I). A frame where the
+ * method declines counts as failed (and under no threshold).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli.h"
+#include "eval.h"
+#include "jointcsv.h"
+#include "json.h"
+#include "modelfile.h"
+#include "rec.h"
+#include "skeltrack/sk_tracker.h"
+
+static sk_tracker_t g_t;
+static sk_result_t g_res;
+
+#define EI_NT 4
+static const double ei_thr[EI_NT] = {0.03, 0.05, 0.07, 0.10};
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: skeltrack eval-init --model M --method kmeans|tpose --in REC --truth TRUTH.csv\n"
+            "                           [--every N] [--max-frames N] [--seed N] [--report REPORT.json] [--quiet]\n"
+            "                           [--per-frame]   (a line per evaluated frame, hoof errors)\n"
+            "Runs the initialization alone on every N-th frame (fresh tracker, shuffled points) and\n"
+            "prints the Table II row: frames whose initial skeleton is within 3/5/7/10 cm of the truth\n"
+            "(mean of the four hoof joints for the sheep, of all joints otherwise); failed = declined.\n");
+}
+
+static uint64_t rng_next(uint64_t *s)
+{
+    uint64_t x = *s;
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    *s = x;
+    return x * 2685821657736338717ULL;
+}
+
+static double now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
+}
+
+static int is_hoof(const char *name)
+{
+    size_t n = strlen(name);
+    return n > 5 && strcmp(name + n - 5, "_hoof") == 0;
+}
+
+int cmd_evalinit(int argc, char **argv)
+{
+    static sk_model_t model;
+    const char *model_name = NULL, *method = NULL, *in = NULL, *truth_path = NULL, *report = NULL;
+    long every = 1, max_frames = 0, f, nf, n_eval = 0, n_failed = 0;
+    long within[EI_NT] = {0, 0, 0, 0};
+    uint64_t seed = 1, rng;
+    int quiet = 0, per_frame = 0, i, p, rc = 1, feet = 0, n_use = 0;
+    int col[SK_MAX_JOINTS], use[SK_MAX_JOINTS];
+    rec_t rec;
+    jcsv_t truth;
+    sk_params_t prm;
+    char err[512];
+    float *xyz = NULL;
+    int *order = NULL;
+    double *times = NULL, *errs = NULL;
+    double esum = 0.0;
+    long en = 0;
+
+    memset(&rec, 0, sizeof rec);
+    memset(&truth, 0, sizeof truth);
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        int needv = strcmp(a, "--help") && strcmp(a, "-h") && strcmp(a, "--quiet") && strcmp(a, "--per-frame");
+        if (needv && !v) {
+            cli_error("eval-init: %s needs a value", a);
+            return 2;
+        }
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
+        else if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
+        else if (!strcmp(a, "--per-frame")) { per_frame = 1; continue; }
+        else if (!strcmp(a, "--model")) model_name = v;
+        else if (!strcmp(a, "--method")) method = v;
+        else if (!strcmp(a, "--in")) in = v;
+        else if (!strcmp(a, "--truth")) truth_path = v;
+        else if (!strcmp(a, "--report")) report = v;
+        else if (!strcmp(a, "--every")) every = strtol(v, NULL, 10);
+        else if (!strcmp(a, "--max-frames")) max_frames = strtol(v, NULL, 10);
+        else if (!strcmp(a, "--seed")) seed = strtoull(v, NULL, 10);
+        else { cli_error("eval-init: unknown option '%s' (try --help)", a); return 2; }
+        i++;
+    }
+    if (!model_name || !method || !in || !truth_path) {
+        cli_error("eval-init: --model, --method, --in and --truth are required (try --help)");
+        return 2;
+    }
+    if (every < 1) {
+        cli_error("eval-init: --every must be >= 1");
+        return 2;
+    }
+    sk_params_default(&prm);
+    if (!strcmp(method, "kmeans")) prm.init_method = SK_INIT_KMEANS;
+    else if (!strcmp(method, "tpose")) prm.init_method = SK_INIT_TPOSE;
+    else if (!strcmp(method, "posedb")) {
+        cli_error("eval-init: --method posedb: this start is not built yet (use kmeans or tpose)");
+        return 2;
+    } else {
+        cli_error("eval-init: unknown --method '%s' (kmeans, tpose)", method);
+        return 2;
+    }
+    if (model_load_any(model_name, &model, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return 1;
+    }
+    if (rec_read_any(in, &rec, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return 1;
+    }
+    {
+        int sign = 1, up = rec_detect_up(&rec, &sign);
+        if (up < 0) { up = 2; sign = 1; }
+        rec_make_z_up(&rec, up, sign);
+    }
+    if (jcsv_read(truth_path, &truth, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        goto done;
+    }
+    for (p = 0; p < (int)model.n_joints; p++) {
+        col[p] = jcsv_find(&truth, model.joint[p].name);
+        if (col[p] >= 0 && is_hoof(model.joint[p].name)) feet++;
+    }
+    for (p = 0; p < (int)model.n_joints; p++) {
+        use[p] = col[p] >= 0 && (feet == 4 ? is_hoof(model.joint[p].name) : 1);
+        n_use += use[p];
+    }
+    if (n_use == 0) {
+        cli_error("%s: no joint of model %s in the truth", truth_path, model.name);
+        goto done;
+    }
+    nf = rec.n_frames < truth.n_frames ? rec.n_frames : truth.n_frames;
+    if (max_frames > 0 && max_frames < nf) nf = max_frames;
+    xyz = malloc(sizeof(float) * 3 * (size_t)(rec.n_points + 1));
+    order = malloc(sizeof(int) * (size_t)(rec.n_points + 1));
+    times = malloc(sizeof(double) * (size_t)(nf / every + 2));
+    errs = malloc(sizeof(double) * (size_t)(nf / every + 2));
+    if (!xyz || !order || !times || !errs) {
+        cli_error("eval-init: out of memory");
+        goto done;
+    }
+    rng = seed * 0x9E3779B97F4A7C15ULL + 1;
+    for (f = 0; f < nf; f += every) {
+        sk_frame_t fr;
+        int n = 0;
+        double t0, t1;
+        if (sk_tracker_init(&g_t, &prm, &model) != SK_OK) {
+            cli_error("the model does not validate");
+            goto done;
+        }
+        for (p = 0; p < rec.n_points; p++) {
+            if (rec.points[p].kind == REC_MODEL || !rec_present(&rec, f, p)) continue;
+            order[n++] = p;
+        }
+        for (i = n - 1; i > 0; i--) {
+            int k = (int)(rng_next(&rng) % (uint64_t)(i + 1));
+            int tmp = order[i];
+            order[i] = order[k];
+            order[k] = tmp;
+        }
+        for (i = 0; i < n; i++) memcpy(&xyz[3 * i], rec_at_c(&rec, f, order[i]), 3 * sizeof(float));
+        fr.t_us = (int64_t)llround((double)f * 1e6 / (rec.rate_hz > 0.0 ? rec.rate_hz : 100.0));
+        fr.n_obs = (uint32_t)n;
+        fr.xyz = xyz;
+        t0 = now_us();
+        (void)sk_tracker_step(&g_t, &fr, &g_res);
+        t1 = now_us();
+        times[n_eval] = (t1 - t0) * 1e-3;
+        if ((g_res.flags & SK_RF_INIT) && g_res.pose_valid) {
+            double d = 0.0;
+            int nd = 0;
+            for (p = 0; p < (int)model.n_joints; p++) {
+                const float *tj = &truth.xyz[((size_t)f * (size_t)truth.n_joints + (size_t)(col[p] < 0 ? 0 : col[p])) * 3];
+                double dx, dy, dz;
+                if (!use[p] || !isfinite(tj[0])) continue;
+                dx = g_res.joints_m[p].x - tj[0];
+                dy = g_res.joints_m[p].y - tj[1];
+                dz = g_res.joints_m[p].z - tj[2];
+                d += sqrt(dx * dx + dy * dy + dz * dz);
+                if (per_frame) printf("  %s %+.3f %+.3f %+.3f\n", model.joint[p].name, dx, dy, dz);
+                nd++;
+            }
+            if (nd > 0) {
+                d /= nd;
+                for (i = 0; i < EI_NT; i++) within[i] += d < ei_thr[i];
+                errs[en++] = d;
+                if (per_frame) printf("frame %ld n %d err %.4f h %.3f rms %.4f\n", f, n, d, g_t.model.height_m, g_t.iw.best_rms_m);
+                esum += d;
+            } else {
+                n_failed++;
+            }
+        } else {
+            n_failed++;
+            if (per_frame) printf("frame %ld n %d declined rms %.4f\n", f, n, g_t.iw.best_rms_m);
+        }
+        n_eval++;
+    }
+    if (n_eval == 0) {
+        cli_error("%s: no frame to evaluate", in);
+        goto done;
+    }
+    {
+        double med = eval_percentile(times, n_eval, 50.0), mx = 0.0;
+        for (f = 0; f < n_eval; f++) mx = times[f] > mx ? times[f] : mx;
+        if (!quiet) {
+            printf("method: %s\nmeasure: %s\nframes_evaluated: %ld\n", method, feet == 4 ? "feet" : "all_joints", n_eval);
+            printf("%-10s %8s %8s %8s %8s %8s\n", "", "frames", "3cm", "5cm", "7cm", "10cm");
+            printf("%-10s %8ld %8ld %8ld %8ld %8ld\n", "count", n_eval, within[0], within[1], within[2], within[3]);
+            printf("%-10s %7.2f%% %7.2f%% %7.2f%% %7.2f%% %7.2f%%\n", "percent", 100.0, 100.0 * within[0] / n_eval,
+                   100.0 * within[1] / n_eval, 100.0 * within[2] / n_eval, 100.0 * within[3] / n_eval);
+            printf("failed: %ld\n", n_failed);
+            if (en > 0) printf("error_mean_m: %.5f\nerror_p95_m: %.5f\n", esum / en, eval_percentile(errs, en, 95.0));
+            printf("time_ms_median: %.3f\ntime_ms_max: %.3f\n", med, mx);
+        }
+        if (report) {
+            FILE *o = fopen(report, "w");
+            json_t j;
+            if (!o) {
+                cli_error("%s: cannot write", report);
+                goto done;
+            }
+            json_init(&j, o);
+            json_obj_begin(&j, NULL);
+            json_str(&j, "method", method);
+            json_str(&j, "recording", in);
+            json_int(&j, "frames_evaluated", n_eval);
+            json_int(&j, "every", every);
+            json_str(&j, "measure", feet == 4 ? "feet" : "all_joints");
+            json_arr_begin(&j, "thresholds_m");
+            for (i = 0; i < EI_NT; i++) json_num(&j, NULL, ei_thr[i]);
+            json_arr_end(&j);
+            json_arr_begin(&j, "within");
+            for (i = 0; i < EI_NT; i++) json_num(&j, NULL, (double)within[i] / (double)n_eval);
+            json_arr_end(&j);
+            json_arr_begin(&j, "within_count");
+            for (i = 0; i < EI_NT; i++) json_int(&j, NULL, within[i]);
+            json_arr_end(&j);
+            json_int(&j, "failed", n_failed);
+            if (en > 0) {
+                json_num(&j, "error_mean_m", esum / en);
+                json_num(&j, "error_p95_m", eval_percentile(errs, en, 95.0));
+            }
+            json_obj_begin(&j, "time_ms");
+            json_num(&j, "median", med);
+            json_num(&j, "max", mx);
+            json_obj_end(&j);
+            json_obj_end(&j);
+            if (json_finish(&j) != 0 || fclose(o) != 0) {
+                cli_error("%s: write failed", report);
+                goto done;
+            }
+        }
+    }
+    rc = 0;
+done:
+    free(xyz);
+    free(order);
+    free(times);
+    free(errs);
+    jcsv_free(&truth);
+    rec_free(&rec);
+    return rc;
+}
