@@ -105,5 +105,81 @@ eval: all
 bench: all
 	@BUILD=$(BUILD) sh tools/bench.sh
 
+# make fuzz FUZZ_S=60: every tests/fuzz/fuzz_*.c under libFuzzer (clang), FUZZ_S
+# seconds each; objects, corpora and findings under $(BUILD)/fuzz (tools/fuzz.sh)
+FUZZ_S       ?= 60
+FUZZ_TIMEOUT ?= 30
+FUZZ_JOBS    ?= 1
+FUZZ_CC      ?= clang
+.PHONY: fuzz
+fuzz:
+	@FUZZ_S=$(FUZZ_S) FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) FUZZ_JOBS=$(FUZZ_JOBS) FUZZ_CC=$(FUZZ_CC) \
+		FUZZ_DIR=$(BUILD)/fuzz DATA=$(DATA) $(if $(FUZZ_TARGETS),FUZZ_TARGETS="$(FUZZ_TARGETS)") bash tools/fuzz.sh
+
+# make golden-update: rewrite tests/golden/ from the current code on purpose
+# (tools/golden-update.sh); review `git diff tests/golden/`, then commit it
+.PHONY: golden-update
+golden-update: cmocka
+	@BUILD=$(BUILD) MAKE="$(MAKE)" sh tools/golden-update.sh
+
 clean:
 	rm -rf $(BUILD)
+
+# ---- hub firmware: bare-metal Cortex-M7 under qemu mps2-an500 (docs/hub.md) ----
+#   make firmware              build/hub/skeltrack-hub.elf (+ .map, .su files)
+#   make firmware-run REC=F    F (c3d/trc) -> wire frames -> qemu -> results file
+#   make hub-test              host loop vs firmware on a synthetic sheep
+ARM_CC     ?= arm-none-eabi-gcc
+ARM_SIZE   ?= arm-none-eabi-size
+QEMU_ARM   ?= qemu-system-arm
+HUB_BUILD   = $(BUILD)/hub
+HUB_ARCH    = -mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb
+HUB_CFLAGS  = $(STD) $(WARN) -Werror $(OPT) $(FPFLAGS) $(HUB_ARCH) -ffunction-sections -fdata-sections \
+              -fstack-usage -fcallgraph-info=su
+HUB_LDFLAGS = $(HUB_ARCH) -nostartfiles --specs=nano.specs -T port/hub/hub.ld -Wl,--gc-sections \
+              -Wl,-Map=$(HUB_BUILD)/skeltrack-hub.map -Wl,--print-memory-usage
+HUB_SRC     = $(CORE_SRC) port/sk_loop.c port/sk_wire.c $(wildcard port/hub/*.c)
+HUB_OBJ     = $(patsubst %.c,$(HUB_BUILD)/obj/%.o,$(HUB_SRC))
+HUB_ELF     = $(HUB_BUILD)/skeltrack-hub.elf
+HUB_TIMEOUT ?= 600
+HUB_OUT    ?= $(HUB_BUILD)/run/results.skw
+
+.PHONY: firmware firmware-run hub-test
+firmware: $(HUB_ELF)
+
+$(HUB_BUILD)/obj/%.o: %.c $(wildcard core/include/skeltrack/*.h port/*.h port/hub/*.h)
+	@mkdir -p $(dir $@)
+	$(ARM_CC) $(CPPFLAGS_CORE) -Iport -Iport/hub $(HUB_CFLAGS) -c $< -o $@
+
+$(HUB_ELF): $(HUB_OBJ) port/hub/hub.ld
+	$(ARM_CC) $(HUB_LDFLAGS) -o $@ $(HUB_OBJ) -lm
+	$(ARM_SIZE) $@
+
+firmware-run: firmware $(BUILD)/skeltrack
+	@test -n "$(REC)" || { echo "usage: make firmware-run REC=recording.(c3d|trc) [HUB_OUT=results.skw]"; exit 2; }
+	@BUILD=$(BUILD) QEMU_ARM=$(QEMU_ARM) HUB_TIMEOUT=$(HUB_TIMEOUT) sh tools/hub_run.sh "$(REC)" "$(HUB_OUT)"
+
+hub-test:
+	@BUILD=$(BUILD) MAKE="$(MAKE)" ARM_CC=$(ARM_CC) QEMU_ARM=$(QEMU_ARM) HUB_TIMEOUT=$(HUB_TIMEOUT) sh tools/hub_test.sh
+
+$(HUB_BUILD)/hub-compare: port/tools/hub_compare.c port/sk_wire.c $(wildcard port/*.h core/include/skeltrack/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS_CORE) -Iport $(CFLAGS_HOST) -o $@ port/tools/hub_compare.c port/sk_wire.c -lm
+
+# libm probe: which float functions differ between newlib (hub) and the host libc
+HUB_PROBE_OBJ = $(HUB_BUILD)/obj/port/tools/libm_probe.o $(HUB_BUILD)/obj/port/hub/startup.o $(HUB_BUILD)/obj/port/hub/semihost.o
+$(HUB_BUILD)/libm-probe.elf: $(HUB_PROBE_OBJ) port/hub/hub.ld
+	$(ARM_CC) $(HUB_ARCH) -nostartfiles --specs=nano.specs -T port/hub/hub.ld -Wl,--gc-sections -o $@ $(HUB_PROBE_OBJ) -lm
+$(HUB_BUILD)/libm-probe-host: port/tools/libm_probe.c
+	@mkdir -p $(dir $@)
+	$(CC) -DPROBE_HOST $(CFLAGS_HOST) -o $@ $< -lm
+
+# "port libm" mode of hub-test: atan2f/acosf from port/tools/sk_mathf.c on both sides
+$(HUB_BUILD)/skeltrack-hub-pm.elf: $(HUB_OBJ) $(HUB_BUILD)/obj/port/tools/sk_mathf.o port/hub/hub.ld
+	$(ARM_CC) $(HUB_ARCH) -nostartfiles --specs=nano.specs -T port/hub/hub.ld -Wl,--gc-sections \
+	    -Wl,-Map=$(HUB_BUILD)/skeltrack-hub-pm.map -o $@ $(HUB_OBJ) $(HUB_BUILD)/obj/port/tools/sk_mathf.o -lm
+$(HUB_BUILD)/host-sk_mathf.o: port/tools/sk_mathf.c
+	@mkdir -p $(dir $@)
+	$(CC) $(STD) $(WARN) $(OPT) $(FPFLAGS) -c $< -o $@
+$(HUB_BUILD)/skeltrack-pm: $(BUILD)/sim/main.o $(HUB_BUILD)/host-sk_mathf.o $(SIM_LIB) $(CORE_LIB)
+	$(CC) $(CFLAGS_HOST) -o $@ $^ $(LDLIBS_HOST)

@@ -12,6 +12,8 @@ int cmd_models(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_track(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+int cmd_serve(int argc, char **argv);
+int cmd_replay(int argc, char **argv);
 int cmd_evalinit(int argc, char **argv);
 
 /* Print "skeltrack: <msg>\n" on stderr (one line; msg has no newline). */

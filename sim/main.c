@@ -21,6 +21,8 @@ static const cmd_t cmds[] = {
     {"track", cmd_track, "--model M --in REC  label and solve a recording online"},
     {"eval-init", cmd_evalinit, "--model M --method kmeans|tpose --in REC --truth T.csv  initialization alone, Table II"},
     {"bench", cmd_bench, "[--quick]            measure the tracker on this machine"},
+    {"serve", cmd_serve, "--listen A --publish B --model M  the host port: frames in, results out (UDP/file)"},
+    {"replay", cmd_replay, "REC --to 127.0.0.1:PORT  send a recording as camera frames (UDP/file)"},
 };
 
 void cli_error(const char *fmt, ...)

@@ -340,6 +340,18 @@ run_gate asan-ubsan gate_asan
 #   run_gate firmware gate_firmware
 #   gate_hub() { CUR=hub-test; "$MAKE" --no-print-directory hub-test; }
 #   run_gate hub-test gate_hub
+gate_hub() { # make hub-test: firmware build, qemu run, host-vs-firmware comparison
+    CUR=hub
+    "$MAKE" --no-print-directory BUILD="$BUILD" hub-test
+    local rc=$? log=$LOGS/$CUR.log
+    if grep -q '^hub-test: SKIP' "$log"; then
+        note "$(sed -n 's/^hub-test: SKIP //p' "$log" | head -n 1)"
+        return 77
+    fi
+    note "$(sed -n 's/^hub-test: \(PASS\|FAIL\) *//p' "$log" | tail -n 1)"
+    [ "$rc" -eq 0 ] || { grep -E 'FAIL|result:|error' "$log" | head -n 20 | show; return 1; }
+}
+run_gate hub gate_hub
 # ---- end of later gates --------------------------------------------------------------
 
 echo
