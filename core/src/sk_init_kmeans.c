@@ -36,7 +36,6 @@
 #define KM_FOOT_DROP 0.07f     /* hoof tip below a leg's lowest point, times the height */
 #define KM_HEAD_BEYOND 0.10f   /* head cluster lies beyond the leg pair by this * leg spacing */
 #define KM_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
-#define KM_ERR_CAP_M 0.10f     /* residual cap per point in the score */
 #define KM_ICP_ITERS 3U        /* ICP iterations per hypothesis */
 #define KM_ICP_POLISH 3U       /* ICP iterations of the winner after the rescale */
 #define KM_RESCALE_MAX 0.15f   /* largest relative change of the height by the floor */
@@ -280,23 +279,6 @@ static float trunk_height(const sk_tracker_t *t, const km_cloud_t *c, const km_r
 }
 
 /* closest skin point of segment seg to z, in the segment's frame */
-static sk_vec3_t km_skin_point_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
-{
-    sk_vec3_t a;
-    sk_vec3_t b;
-    sk_vec3_t c;
-    sk_vec3_t u;
-    float tt = 0.0f;
-    sk_frames_bone(m, f, seg, &a, &b);
-    (void)sk_vec3_point_segment_dist(z, a, b, &tt);
-    c = sk_vec3_add(a, sk_vec3_scale(sk_vec3_sub(b, a), tt));
-    if (sk_vec3_normalize(sk_vec3_sub(z, c), &u) != SK_OK) {
-        u = sk_vec3(1.0f, 0.0f, 0.0f);
-    }
-    c = sk_vec3_add(c, sk_vec3_scale(u, m->seg[seg].radius_m));
-    return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
-}
-
 static uint32_t add_target(sk_tracker_t *t, uint32_t n, uint32_t seg, sk_vec3_t local, sk_vec3_t target, float w)
 {
     uint32_t k = n;
@@ -339,11 +321,6 @@ static float km_icp_fit(sk_tracker_t *t, const km_roles_t *r, float floor_z, sk_
     sk_solve_params_t sp = t->params.solve;
     uint32_t it;
     uint32_t j;
-    float sum = 0.0f;
-    uint32_t n = 0U;
-    uint32_t occupied = 0U;
-    float score;
-    uint8_t occ[SK_MAX_SEGMENTS];
     sp.max_iter = 4U;
     sp.huber_m = 0.03f;
     for (it = 0U; (it < iters) && (it < KM_ICP_MAX_ITERS); it++) {
@@ -354,7 +331,7 @@ static float km_icp_fit(sk_tracker_t *t, const km_roles_t *r, float floor_z, sk_
                 float lik;
                 uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
                 if (lik >= KM_LIK_USE) {
-                    n_tg = add_target(t, n_tg, s, km_skin_point_local(&t->model, &t->frames, s, t->obs[j]), t->obs[j],
+                    n_tg = add_target(t, n_tg, s, sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]), t->obs[j],
                                       1.0f);
                 }
             }
@@ -372,38 +349,7 @@ static float km_icp_fit(sk_tracker_t *t, const km_roles_t *r, float floor_z, sk_
             (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, NULL, pose, &t->sw, NULL);
         }
     }
-    (void)sk_fk(&t->model, pose, &t->frames);
-    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
-        occ[j] = 0U;
-    }
-    for (j = 0U; j < t->n_valid; j++) {
-        if (t->obs_state[j] == SK_OBS_VALID) {
-            sk_vec3_t a;
-            sk_vec3_t b;
-            float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-            float e;
-            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
-            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
-            e = (e < KM_ERR_CAP_M) ? e : KM_ERR_CAP_M;
-            sum += e * e;
-            n++;
-            occ[s] = 1U;
-        }
-    }
-    for (j = 0U; (j < t->model.n_segments) && (j < SK_MAX_SEGMENTS); j++) {
-        occupied += occ[j];
-    }
-    if (n == 0U) {
-        *rms_out = KM_ERR_CAP_M;
-        score = 1.0e9f;
-    } else {
-        uint32_t empty = t->model.n_segments - occupied;
-        float mean = sum / (float)n;
-        *rms_out = sqrtf(mean);
-        score = mean + ((0.0004f * (float)empty) / (float)t->model.n_segments);
-    }
-    return score;
+    return sk_init_fit_score(t, pose, rms_out);
 }
 
 /* Place the scaled rest model at the hypothesis' heading on its hooves. */

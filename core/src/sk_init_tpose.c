@@ -22,25 +22,6 @@
 #define TP_ICP_MAX_ITERS 20U
 #define TP_MIN_POINTS 8U
 #define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
-#define TP_ERR_CAP_M 0.10f     /* residual cap per point in the score */
-
-/* closest skin point of segment seg to z, in the segment's frame */
-static sk_vec3_t skin_point_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
-{
-    sk_vec3_t a;
-    sk_vec3_t b;
-    sk_vec3_t c;
-    sk_vec3_t u;
-    float tt = 0.0f;
-    sk_frames_bone(m, f, seg, &a, &b);
-    (void)sk_vec3_point_segment_dist(z, a, b, &tt);
-    c = sk_vec3_add(a, sk_vec3_scale(sk_vec3_sub(b, a), tt));
-    if (sk_vec3_normalize(sk_vec3_sub(z, c), &u) != SK_OK) {
-        u = sk_vec3(1.0f, 0.0f, 0.0f);
-    }
-    c = sk_vec3_add(c, sk_vec3_scale(u, m->seg[seg].radius_m));
-    return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
-}
 
 /* ICP fit of t->model at *pose to the valid points; returns the score. */
 static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
@@ -48,11 +29,6 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rm
     sk_solve_params_t sp = t->params.solve;
     uint32_t it;
     uint32_t j;
-    float sum = 0.0f;
-    uint32_t n = 0U;
-    uint32_t occupied = 0U;
-    float score;
-    uint8_t occ[SK_MAX_SEGMENTS];
     sp.max_iter = 5U;
     sp.huber_m = 0.03f;
     for (it = 0U; (it < iters) && (it < TP_ICP_MAX_ITERS); it++) {
@@ -64,7 +40,7 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rm
                 uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
                 if (lik >= TP_LIK_USE) {
                     t->tg[n_tg].segment = s;
-                    t->tg[n_tg].local_m = skin_point_local(&t->model, &t->frames, s, t->obs[j]);
+                    t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);
                     t->tg[n_tg].target_m = t->obs[j];
                     t->tg[n_tg].weight = 1.0f;
                     n_tg++;
@@ -76,39 +52,7 @@ static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rm
         }
         (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, NULL, pose, &t->sw, NULL);
     }
-    (void)sk_fk(&t->model, pose, &t->frames);
-    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
-        occ[j] = 0U;
-    }
-    for (j = 0U; j < t->n_valid; j++) {
-        if (t->obs_state[j] == SK_OBS_VALID) {
-            sk_vec3_t a;
-            sk_vec3_t b;
-            float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-            float e;
-            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
-            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
-            e = (e < TP_ERR_CAP_M) ? e : TP_ERR_CAP_M;
-            sum += e * e;
-            n++;
-            occ[s] = 1U;
-        }
-    }
-    for (j = 0U; j < t->model.n_segments; j++) {
-        occupied += occ[j];
-    }
-    if (n == 0U) {
-        *rms_out = TP_ERR_CAP_M;
-        score = 1.0e9f;
-    } else {
-        uint32_t empty = t->model.n_segments - occupied;
-        float mean = sum / (float)n;
-        *rms_out = sqrtf(mean);
-        /* empty segments mean the model does not cover the cloud */
-        score = mean + ((0.0004f * (float)empty) / (float)t->model.n_segments);
-    }
-    return score;
+    return sk_init_fit_score(t, pose, rms_out);
 }
 
 /* Floor, top, centroid and horizontal major-axis angle of the valid points. */

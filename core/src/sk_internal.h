@@ -38,6 +38,15 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose);
  * and *pose. SK_E_CANNOT_INIT when the frame does not show a standing quadruped. */
 sk_status_t sk_init_kmeans(sk_tracker_t *t, sk_pose_t *pose);
 
+/* sk_init_fit.c: the closest skin point of segment seg to z, in the
+ * segment's frame (the ICP target of the model-fitting starts). */
+sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z);
+/* Score of t->model at pose against the valid points: mean squared distance
+ * of each point from the skin of its best segment (capped), plus a term for
+ * segments no point lies on; *rms_out gets the RMS distance. Updates
+ * t->frames. */
+float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out);
+
 /* sk_tracker.c: fit targets to the pose with the tracker's solver. */
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
                              sk_solve_info_t *info);

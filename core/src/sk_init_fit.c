@@ -1,0 +1,72 @@
+/*
+ * sk_init_fit.c - what the model-fitting starts share: the skin point a
+ * marker is pulled to, and the score of a fitted hypothesis.
+ */
+#include "sk_internal.h"
+
+#include <math.h>
+#include <stddef.h>
+
+/* Residual cap per point in the score: a point further off the skin than
+ * this counts as this much (clutter must not dominate the choice). */
+#define FIT_ERR_CAP_M 0.10f
+
+sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
+{
+    sk_vec3_t a;
+    sk_vec3_t b;
+    sk_vec3_t c;
+    sk_vec3_t u;
+    float tt = 0.0f;
+    sk_frames_bone(m, f, seg, &a, &b);
+    (void)sk_vec3_point_segment_dist(z, a, b, &tt);
+    c = sk_vec3_add(a, sk_vec3_scale(sk_vec3_sub(b, a), tt));
+    if (sk_vec3_normalize(sk_vec3_sub(z, c), &u) != SK_OK) {
+        u = sk_vec3(1.0f, 0.0f, 0.0f);
+    }
+    c = sk_vec3_add(c, sk_vec3_scale(u, m->seg[seg].radius_m));
+    return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
+}
+
+float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
+{
+    float sum = 0.0f;
+    float score;
+    uint32_t n = 0U;
+    uint32_t occupied = 0U;
+    uint32_t j;
+    uint8_t occ[SK_MAX_SEGMENTS];
+    (void)sk_fk(&t->model, pose, &t->frames);
+    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
+        occ[j] = 0U;
+    }
+    for (j = 0U; j < t->n_valid; j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            sk_vec3_t a;
+            sk_vec3_t b;
+            float lik;
+            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            float e;
+            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
+            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
+            e = (e < FIT_ERR_CAP_M) ? e : FIT_ERR_CAP_M;
+            sum += e * e;
+            n++;
+            occ[s] = 1U;
+        }
+    }
+    for (j = 0U; (j < t->model.n_segments) && (j < SK_MAX_SEGMENTS); j++) {
+        occupied += occ[j];
+    }
+    if (n == 0U) {
+        *rms_out = FIT_ERR_CAP_M;
+        score = 1.0e9f;
+    } else {
+        uint32_t empty = t->model.n_segments - occupied;
+        float mean = sum / (float)n;
+        *rms_out = sqrtf(mean);
+        /* empty segments mean the model does not cover the cloud */
+        score = mean + ((0.0004f * (float)empty) / (float)t->model.n_segments);
+    }
+    return score;
+}
