@@ -17,6 +17,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "shuffle.h"
 #include "cli.h"
 #include "eval.h"
 #include "json.h"
@@ -51,16 +52,6 @@ static double now_us(void)
     return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
 }
 
-static uint64_t rng_next(uint64_t *s)
-{
-    uint64_t x = *s;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    *s = x;
-    return x * 2685821657736338717ULL;
-}
-
 /* Shuffled frames of a synthetic recording; true labels in lab (marker index or -1). */
 static int build_frames(const synth_result_t *r, frames_t *fr, int **lab)
 {
@@ -79,12 +70,7 @@ static int build_frames(const synth_result_t *r, frames_t *fr, int **lab)
         for (p = 0; p < r->rec.n_points && n < (int)SK_MAX_OBS; p++) {
             if (rec_present(&r->rec, f, p)) order[n++] = p;
         }
-        for (i = n - 1; i > 0; i--) {
-            int k = (int)(rng_next(&rng) % (uint64_t)(i + 1));
-            int tmp = order[i];
-            order[i] = order[k];
-            order[k] = tmp;
-        }
+        sim_shuffle(order, n, &rng);
         for (i = 0; i < n; i++) {
             memcpy(&fr->xyz[((size_t)f * SK_MAX_OBS + i) * 3], rec_at_c(&r->rec, f, order[i]), 3 * sizeof(float));
             (*lab)[(size_t)f * SK_MAX_OBS + i] = order[i] < r->n_markers ? order[i] : -1;

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "shuffle.h"
 #include "cli.h"
 #include "eval.h"
 #include "jointcsv.h"
@@ -38,16 +39,6 @@ static void usage(FILE *f)
             "Runs the initialization alone on every N-th frame (fresh tracker, shuffled points) and\n"
             "prints the Table II row: frames whose initial skeleton is within 3/5/7/10 cm of the truth\n"
             "(mean of the four hoof joints for the sheep, of all joints otherwise); failed = declined.\n");
-}
-
-static uint64_t rng_next(uint64_t *s)
-{
-    uint64_t x = *s;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    *s = x;
-    return x * 2685821657736338717ULL;
 }
 
 static double now_us(void)
@@ -176,12 +167,7 @@ int cmd_evalinit(int argc, char **argv)
             if (rec.points[p].kind == REC_MODEL || !rec_present(&rec, f, p)) continue;
             order[n++] = p;
         }
-        for (i = n - 1; i > 0; i--) {
-            int k = (int)(rng_next(&rng) % (uint64_t)(i + 1));
-            int tmp = order[i];
-            order[i] = order[k];
-            order[k] = tmp;
-        }
+        sim_shuffle(order, n, &rng);
         for (i = 0; i < n; i++) memcpy(&xyz[3 * i], rec_at_c(&rec, f, order[i]), 3 * sizeof(float));
         fr.t_us = (int64_t)llround((double)f * 1e6 / (rec.rate_hz > 0.0 ? rec.rate_hz : 100.0));
         fr.n_obs = (uint32_t)n;

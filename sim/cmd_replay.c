@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "shuffle.h"
 #include "cli.h"
 #include "host/host_port.h"
 #include "rec.h"
@@ -35,17 +36,6 @@ static void usage(FILE *f)
             "  --malformed N    send a burst of N malformed packets half-way (tests)\n"
             "  --no-end         do not send the END packet at the end\n"
             "Labels are dropped and each frame shuffled, as `track` does.\n");
-}
-
-static uint64_t rng_next(uint64_t *s)
-{
-    /* xorshift64*, the generator of track.c */
-    uint64_t x = *s;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    *s = x;
-    return x * 2685821657736338717ULL;
 }
 
 static void sleep_until_us(uint64_t t)
@@ -97,8 +87,8 @@ static size_t make_malformed(uint8_t *buf, size_t cap, int k, uint64_t *rng)
         buf[2] = 77;
         break;
     default: /* garbage */
-        len = 64 + (size_t)(rng_next(rng) % 512u);
-        for (i = 0; i < len; i++) buf[i] = (uint8_t)(rng_next(rng) >> 56);
+        len = 64 + (size_t)(sim_rng_next(rng) % 512u);
+        for (i = 0; i < len; i++) buf[i] = (uint8_t)(sim_rng_next(rng) >> 56);
         break;
     }
     return len;
@@ -200,12 +190,7 @@ int cmd_replay(int argc, char **argv)
             if (rec.points[p].kind == REC_MODEL || !rec_present(&rec, f, p)) continue;
             order[n++] = p;
         }
-        for (k = n - 1; k > 0; k--) {
-            int j = (int)(rng_next(&rng) % (uint64_t)(k + 1));
-            int tmp = order[k];
-            order[k] = order[j];
-            order[j] = tmp;
-        }
+        sim_shuffle(order, n, &rng);
         for (k = 0; k < n; k++) memcpy(&xyz[3 * k], rec_at_c(&rec, f, order[k]), 3 * sizeof(float));
         t_us = rec.time_s ? (int64_t)llround(rec.time_s[f] * 1e6) : (int64_t)llround((double)f * 1e6 / rec.rate_hz);
         if (rec.time_s && f > 0 && t_us <= (int64_t)llround(rec.time_s[f - 1] * 1e6)) {

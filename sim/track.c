@@ -6,6 +6,7 @@
  * kept aside only to score the tracker afterwards.
  */
 #define _POSIX_C_SOURCE 200809L
+#include "shuffle.h"
 #include "track.h"
 
 #include <math.h>
@@ -35,17 +36,6 @@ void track_opts_default(track_opts_t *o)
 void track_summary_free(track_summary_t *s)
 {
     eval_label_free(&s->lab);
-}
-
-static uint64_t rng_next(uint64_t *s)
-{
-    /* xorshift64* */
-    uint64_t x = *s;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    *s = x;
-    return x * 2685821657736338717ULL;
 }
 
 static double now_us(void)
@@ -355,12 +345,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
             }
         }
         /* shuffle: the core must not see the file's order */
-        for (i = n - 1; i > 0; i--) {
-            int k = (int)(rng_next(&rng) % (uint64_t)(i + 1));
-            int tmp = order[i];
-            order[i] = order[k];
-            order[k] = tmp;
-        }
+        sim_shuffle(order, n, &rng);
         for (i = 0; i < n; i++) {
             const float *src = order[i] < rec.n_points ? rec_at_c(&rec, f, order[i]) : rec_at_c(&extra, f, order[i] - rec.n_points);
             memcpy(&xyz[3 * i], src, 3 * sizeof(float));
