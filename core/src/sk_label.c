@@ -70,7 +70,10 @@ static float median_inplace(float *v, uint32_t n)
 /* The whole cloud moved far beyond the predictions (a jump of the subject or
  * of the calibration): estimate the common shift from each prediction's
  * nearest point and return it (zero when there is no clear one). */
-static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows)
+/* Median displacement from each shifted prediction to its nearest point
+ * within radius_m; *n_out gets how many predictions found one. */
+static sk_vec3_t nn_median(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows, sk_vec3_t shift, float radius_m,
+                           uint32_t *n_out)
 {
     float *dx = t->iw.tmp;
     float *dy = &t->iw.tmp[SK_MAX_MARKERS];
@@ -78,13 +81,14 @@ static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n
     uint32_t n = 0U;
     uint32_t i;
     uint32_t j;
-    sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_vec3_t med = sk_vec3(0.0f, 0.0f, 0.0f);
     for (i = 0U; (i < n_rows) && (i < SK_MAX_MARKERS); i++) {
-        float bd = t->params.shift_max_m * t->params.shift_max_m;
+        sk_vec3_t p = sk_vec3_add(pred[i], shift);
+        float bd = radius_m * radius_m;
         int32_t bj = -1;
         for (j = 0U; j < t->n_valid; j++) {
             if (t->obs_state[j] == SK_OBS_VALID) {
-                float d2 = sk_vec3_dist2(pred[i], t->obs[j]);
+                float d2 = sk_vec3_dist2(p, t->obs[j]);
                 if (d2 < bd) {
                     bd = d2;
                     bj = (int32_t)j;
@@ -92,15 +96,53 @@ static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n
             }
         }
         if (bj >= 0) {
-            sk_vec3_t d = sk_vec3_sub(t->obs[bj], pred[i]);
+            sk_vec3_t d = sk_vec3_sub(t->obs[bj], p);
             dx[n] = d.x;
             dy[n] = d.y;
             dz[n] = d.z;
             n++;
         }
     }
-    if (n >= 4U) {
-        shift = sk_vec3(median_inplace(dx, n), median_inplace(dy, n), median_inplace(dz, n));
+    if (n > 0U) {
+        med = sk_vec3(median_inplace(dx, n), median_inplace(dy, n), median_inplace(dz, n));
+    }
+    *n_out = n;
+    return med;
+}
+
+/* The whole cloud moved far beyond the predictions (a jump of the subject or
+ * of the calibration): start from the difference of the centroids of the
+ * points and of the predictions, then refine a few times by the median
+ * displacement to the nearest point (a translation-only ICP). Returns the
+ * shift, zero when there is no clear one. */
+static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows)
+{
+    sk_vec3_t cp = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_vec3_t co = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
+    uint32_t no = 0U;
+    uint32_t i;
+    uint32_t n = 0U;
+    for (i = 0U; i < n_rows; i++) {
+        cp = sk_vec3_add(cp, pred[i]);
+    }
+    for (i = 0U; i < t->n_valid; i++) {
+        if (t->obs_state[i] == SK_OBS_VALID) {
+            co = sk_vec3_add(co, t->obs[i]);
+            no++;
+        }
+    }
+    if ((n_rows >= 4U) && (no >= 4U)) {
+        uint32_t it;
+        shift = sk_vec3_sub(sk_vec3_scale(co, 1.0f / (float)no), sk_vec3_scale(cp, 1.0f / (float)n_rows));
+        for (it = 0U; it < 4U; it++) {
+            float radius = (it == 0U) ? 0.25f : 0.10f;
+            sk_vec3_t med = nn_median(t, pred, n_rows, shift, radius, &n);
+            shift = sk_vec3_add(shift, med);
+        }
+        if ((n < 4U) || !(sk_vec3_norm(shift) <= t->params.shift_max_m)) {
+            shift = sk_vec3(0.0f, 0.0f, 0.0f);
+        }
     }
     return shift;
 }
