@@ -1,10 +1,10 @@
 /*
  * fuzz_c3d.c - libFuzzer harness for the C3D reader (sim/c3d.c).
  *
- * Build (not wired into the Makefile), e.g.:
- *   clang -std=c99 -D_POSIX_C_SOURCE=200809L -g -O1 -fsanitize=fuzzer,address,undefined \
- *     -Isim tests/fuzz/fuzz_c3d.c sim/c3d.c sim/rec.c sim/trc.c -lm -o build/fuzz_c3d
- *   build/fuzz_c3d -max_len=65536 ../shared/data/c3d/
+ * Built and run by `make fuzz` (tools/fuzz.sh: clang -fsanitize=fuzzer,address,
+ * undefined, linked with the sim and core sources); seeds: the synthetic
+ * C3Ds of tests/fuzz/seed_gen.c and ../shared/data's C3Ds cut to 64 KiB.
+ * By hand: build/fuzz/bin/fuzz_c3d -max_len=65536 build/fuzz/corpus_fuzz_c3d
  * The reader must return 0 or -1 on any input, never crash or read out of
  * bounds; on 0 the recording must be freeable and its samples readable.
  */

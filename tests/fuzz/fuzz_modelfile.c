@@ -1,10 +1,8 @@
 /*
  * fuzz_modelfile.c - libFuzzer harness for the model text parser.
- * Build (not wired into the Makefile):
- *   clang -std=c99 -D_POSIX_C_SOURCE=200809L -g -fsanitize=fuzzer,address,undefined \
- *     -Icore/include -Isim tests/fuzz/fuzz_modelfile.c sim/modelfile.c sim/rec.c sim/trc.c sim/c3d.c \
- *     core/src/sk_*.c -lm -o fuzz_modelfile   (all core sources)
- * Seed corpus: the files in models/ and written built-in models.
+ * Built and run by `make fuzz` (tools/fuzz.sh).
+ * Seed corpus: the files in models/ and the built-in models written with
+ * modelfile_write (tests/fuzz/seed_gen.c).
  * Contract: -1 with "line N: ..." on one line, or 0 with a model that validates.
  */
 #include <stddef.h>

@@ -1,9 +1,8 @@
 /*
  * fuzz_trc.c - libFuzzer harness for the TRC reader (rec_read_trc_mem).
- * Build (not wired into the Makefile):
- *   clang -std=c99 -D_POSIX_C_SOURCE=200809L -g -fsanitize=fuzzer,address,undefined \
- *     -Icore/include -Isim tests/fuzz/fuzz_trc.c sim/trc.c sim/rec.c sim/c3d.c -lm -o fuzz_trc
- * Seed corpus: ../shared/data/trc/ (and mouse/, cut to their first rows).
+ * Built and run by `make fuzz` (tools/fuzz.sh).
+ * Seed corpus: ../shared/data/trc/ and mouse/, cut to their first 60 rows,
+ * and the synthetic TRCs of tests/fuzz/seed_gen.c.
  * A successful read must be self-consistent: every sample all-finite or all-NaN.
  */
 #include <math.h>
