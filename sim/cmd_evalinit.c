@@ -17,6 +17,7 @@
 
 #include "shuffle.h"
 #include "cli.h"
+#include "errfmt.h"
 #include "eval.h"
 #include "jointcsv.h"
 #include "json.h"
@@ -91,9 +92,15 @@ int cmd_evalinit(int argc, char **argv)
         else if (!strcmp(a, "--in")) in = v;
         else if (!strcmp(a, "--truth")) truth_path = v;
         else if (!strcmp(a, "--report")) report = v;
-        else if (!strcmp(a, "--every")) every = strtol(v, NULL, 10);
-        else if (!strcmp(a, "--max-frames")) max_frames = strtol(v, NULL, 10);
-        else if (!strcmp(a, "--seed")) seed = strtoull(v, NULL, 10);
+        else if (!strcmp(a, "--every")) {
+            if (sim_parse_long(v, 1, 1000000000L, &every) != 0) { cli_error("eval-init: bad --every '%s' (a whole number >= 1)", v); return 2; }
+        } else if (!strcmp(a, "--max-frames")) {
+            if (sim_parse_long(v, 1, 1000000000L, &max_frames) != 0) { cli_error("eval-init: bad --max-frames '%s' (a whole number >= 1)", v); return 2; }
+        } else if (!strcmp(a, "--seed")) {
+            unsigned long long sv;
+            if (sim_parse_u64(v, &sv) != 0) { cli_error("eval-init: bad --seed '%s' (a whole number)", v); return 2; }
+            seed = (uint64_t)sv;
+        }
         else { cli_error("eval-init: unknown option '%s' (try --help)", a); return 2; }
         i++;
     }
@@ -116,11 +123,11 @@ int cmd_evalinit(int argc, char **argv)
         return 2;
     }
     if (model_load_any(model_name, &model, err, sizeof err) != 0) {
-        cli_error("%s", err);
+        cli_error("%s: %s", model_name, sim_reason(model_name, err, "cannot load the model"));
         return 1;
     }
     if (rec_read_any(in, &rec, err, sizeof err) != 0) {
-        cli_error("%s", err);
+        cli_error("%s: %s", in, sim_reason(in, err, "cannot read"));
         return 1;
     }
     {
@@ -129,7 +136,7 @@ int cmd_evalinit(int argc, char **argv)
         rec_make_z_up(&rec, up, sign);
     }
     if (jcsv_read(truth_path, &truth, err, sizeof err) != 0) {
-        cli_error("%s", err);
+        cli_error("%s: %s", truth_path, sim_reason(truth_path, err, "cannot read"));
         goto done;
     }
     for (p = 0; p < (int)model.n_joints; p++) {

@@ -57,6 +57,7 @@ int cmd_synth(int argc, char **argv)
     char err[512];
     int i;
     int have_model = 0;
+    int have_seconds = 0;
     int rc = 0;
 
     synth_params_default(&p, "sheep");
@@ -100,6 +101,7 @@ int cmd_synth(int argc, char **argv)
             }
             if (strcmp(a, "--seconds") == 0) {
                 p.seconds = d;
+                have_seconds = 1;
             } else if (strcmp(a, "--rate") == 0) {
                 if (!(d > 0.0)) {
                     cli_error("synth: --rate must be positive");
@@ -150,6 +152,10 @@ int cmd_synth(int argc, char **argv)
     }
     if (!have_model) {
         cli_error("synth: --model is required (sheep, human or a model file)");
+        return 2;
+    }
+    if (!have_seconds) {
+        cli_error("synth: --seconds is required (the length of the recording)");
         return 2;
     }
     if (out == NULL && truth == NULL && picture == NULL) {

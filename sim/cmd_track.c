@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "errfmt.h"
 #include "modelfile.h"
 #include "track.h"
 
@@ -70,14 +71,25 @@ int cmd_track(int argc, char **argv)
         else if (!strcmp(a, "--joints")) { NEEDV; o.joints = v; }
         else if (!strcmp(a, "--truth")) { NEEDV; o.truth = v; }
         else if (!strcmp(a, "--report")) { NEEDV; o.report = v; }
-        else if (!strcmp(a, "--seed")) { NEEDV; o.seed = strtoull(v, NULL, 10); }
+        else if (!strcmp(a, "--seed")) {
+            unsigned long long sv;
+            NEEDV;
+            if (sim_parse_u64(v, &sv) != 0) { cli_error("track: bad --seed '%s' (a whole number)", v); return 2; }
+            o.seed = (uint64_t)sv;
+        }
         else if (!strcmp(a, "--height")) {
             char *end;
             NEEDV;
             o.height_m = strtod(v, &end);
             if (*end || !(o.height_m > 0.05 && o.height_m < 5.0)) { cli_error("track: bad --height '%s'", v); return 2; }
         }
-        else if (!strcmp(a, "--max-frames")) { NEEDV; o.max_frames = strtol(v, NULL, 10); }
+        else if (!strcmp(a, "--max-frames")) {
+            NEEDV;
+            if (sim_parse_long(v, 1, 1000000000L, &o.max_frames) != 0) {
+                cli_error("track: bad --max-frames '%s' (a whole number >= 1)", v);
+                return 2;
+            }
+        }
         else if (!strcmp(a, "--up")) {
             NEEDV;
             if (parse_up(v, &o.up, &o.up_sign) != 0) { cli_error("track: bad --up '%s'", v); return 2; }
@@ -91,7 +103,7 @@ int cmd_track(int argc, char **argv)
         return 2;
     }
     if (model_load_any(model_name, &model, err, sizeof err) != 0) {
-        cli_error("%s", err);
+        cli_error("%s: %s", model_name, sim_reason(model_name, err, "cannot load the model"));
         return 1;
     }
     if (track_run(&model, &o, &s, err, sizeof err) != 0) {

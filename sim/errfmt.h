@@ -17,4 +17,12 @@ void sim_err(char *err, size_t errlen, const char *fmt, ...)
  * itself); dflt when err is empty. */
 const char *sim_reason(const char *path, const char *err, const char *dflt);
 
+/* "PATH: reason" into err, the reason without a leading "PATH: ". */
+void sim_err_path(char *err, size_t errlen, const char *path, const char *reason);
+
+/* Whole-string number parsing: 0 on success, -1 when s is not a number in
+ * [lo, hi]. */
+int sim_parse_long(const char *s, long lo, long hi, long *out);
+int sim_parse_u64(const char *s, unsigned long long *out);
+
 #endif

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "bvh.h"
+#include "errfmt.h"
 #include "json.h"
 #include "jointcsv.h"
 #include "skeltrack/sk_solve.h"
@@ -127,11 +128,12 @@ static int is_hoof(const char *name)
     return n > 5 && strcmp(name + n - 5, "_hoof") == 0;
 }
 
-static void write_report(const char *path, const track_opts_t *o, const track_summary_t *s, const sk_model_t *m)
+static int write_report(const char *path, const track_opts_t *o, const track_summary_t *s, const sk_model_t *m)
 {
     FILE *f = fopen(path, "w");
     json_t j;
-    if (!f) return;
+    int rc;
+    if (!f) return -1;
     json_init(&j, f);
     json_obj_begin(&j, NULL);
     json_str(&j, "input", o->in);
@@ -202,8 +204,9 @@ static void write_report(const char *path, const track_opts_t *o, const track_su
     json_int(&j, "solver_capped", s->counters.solver_noconv);
     json_obj_end(&j);
     json_obj_end(&j);
-    json_finish(&j);
-    fclose(f);
+    rc = json_finish(&j);
+    if (fclose(f) != 0) rc = -1;
+    return rc;
 }
 
 int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s, char *err, size_t errlen)
@@ -238,7 +241,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     s->joint_mean_m = s->joint_p95_m = s->hoof_mean_m = -1.0;
 
     if (rec_read_any(o->in, &rec, e2, sizeof e2) != 0) {
-        snprintf(err, errlen, "%s", e2);
+        sim_err_path(err, errlen, o->in, e2);
         return -1;
     }
     if (up < 0) {
@@ -248,7 +251,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     rec_make_z_up(&rec, up, sign);
     if (o->in_extra) {
         if (rec_read_any(o->in_extra, &extra, e2, sizeof e2) != 0) {
-            snprintf(err, errlen, "%s", e2);
+            sim_err_path(err, errlen, o->in_extra, e2);
             goto done;
         }
         rec_make_z_up(&extra, up, sign);
@@ -287,7 +290,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
 
     if (o->truth) {
         if (jcsv_read(o->truth, &truth, e2, sizeof e2) != 0) {
-            snprintf(err, errlen, "%s", e2);
+            sim_err_path(err, errlen, o->truth, e2);
             goto done;
         }
         have_truth = 1;
@@ -524,7 +527,10 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         }
         rec_free(&outr);
     }
-    if (o->report) write_report(o->report, o, s, &t->model);
+    if (o->report && write_report(o->report, o, s, &t->model) != 0) {
+        snprintf(err, errlen, "%s: cannot write", o->report);
+        goto done;
+    }
     rc = 0;
     goto done;
 oom:
