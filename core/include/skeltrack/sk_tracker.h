@@ -186,8 +186,6 @@ typedef struct {
     sk_vec3_t pred[SK_MAX_OBS];   /* predicted marker positions while labeling */
     float gate[SK_MAX_OBS];       /* their gates */
     float tmp[3U * SK_MAX_MARKERS]; /* scratch of the shift estimate */
-    uint8_t obs_seg[SK_MAX_OBS];
-    float obs_lik[SK_MAX_OBS];
     sk_pose_t best_pose;
     sk_pose_t pose;
     sk_model_t best_model;
