@@ -20,7 +20,29 @@ int cmd_evalinit(int argc, char **argv);
 void cli_error(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))
+/* Inside an argv loop with locals i, a (the option) and v (argv[i + 1] or
+ * NULL): take the option's value or fail with a one-line usage error. */
+#define CLI_NEEDV(cmd)                                       \
+    do {                                                     \
+        if (!v) {                                            \
+            cli_error("%s: %s needs a value", (cmd), a);     \
+            return 2;                                        \
+        }                                                    \
+        i++;                                                 \
+    } while (0)
+
 #endif
     ;
+
+/* Inside an argv loop with locals i, a (the option) and v (argv[i + 1] or
+ * NULL): take the option's value or fail with a one-line usage error. */
+#define CLI_NEEDV(cmd)                                       \
+    do {                                                     \
+        if (!v) {                                            \
+            cli_error("%s: %s needs a value", (cmd), a);     \
+            return 2;                                        \
+        }                                                    \
+        i++;                                                 \
+    } while (0)
 
 #endif

@@ -115,14 +115,7 @@ int cmd_replay(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-#define NEEDV                                                   \
-    do {                                                        \
-        if (!v) {                                               \
-            cli_error("replay: %s needs a value", a);           \
-            return 2;                                           \
-        }                                                       \
-        i++;                                                    \
-    } while (0)
+#define NEEDV CLI_NEEDV("replay")
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         else if (!strcmp(a, "--to")) { NEEDV; to = v; }
         else if (!strcmp(a, "--to-file")) { NEEDV; to_file = v; }

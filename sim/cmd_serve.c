@@ -52,14 +52,7 @@ int cmd_serve(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-#define NEEDV                                                   \
-    do {                                                        \
-        if (!v) {                                               \
-            cli_error("serve: %s needs a value", a);            \
-            return 2;                                           \
-        }                                                       \
-        i++;                                                    \
-    } while (0)
+#define NEEDV CLI_NEEDV("serve")
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         else if (!strcmp(a, "--listen")) { NEEDV; listen = v; }
         else if (!strcmp(a, "--in")) { NEEDV; in = v; }

@@ -68,3 +68,16 @@ int sim_parse_u64(const char *s, unsigned long long *out)
     *out = v;
     return 0;
 }
+
+int sim_close_written(FILE *f, const char *path, char *err, size_t errlen)
+{
+    int bad = ferror(f) != 0;
+    if (fclose(f) != 0) {
+        bad = 1;
+    }
+    if (bad) {
+        sim_err(err, errlen, "write error on %s", path);
+        return -1;
+    }
+    return 0;
+}

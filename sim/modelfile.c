@@ -625,16 +625,7 @@ int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t err
         mf_put(f, (double)j->local_m.z);
         fputc('\n', f);
     }
-    if (ferror(f)) {
-        fclose(f);
-        sim_err(err, errlen, "write error on %s", path);
-        return -1;
-    }
-    if (fclose(f) != 0) {
-        sim_err(err, errlen, "write error on %s", path);
-        return -1;
-    }
-    return 0;
+    return sim_close_written(f, path, err, errlen);
 }
 
 int model_load_any(const char *name_or_path, sk_model_t *out, char *err, size_t errlen)

@@ -687,14 +687,5 @@ int rec_write_trc(const char *path, const rec_t *r, char *err, size_t errlen)
         }
         fputc('\n', f);
     }
-    if (ferror(f)) {
-        fclose(f);
-        sim_err(err, errlen, "write error on %s", path);
-        return -1;
-    }
-    if (fclose(f) != 0) {
-        sim_err(err, errlen, "write error on %s", path);
-        return -1;
-    }
-    return 0;
+    return sim_close_written(f, path, err, errlen);
 }
