@@ -43,7 +43,7 @@ TEST_BIN  := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC)) \
 .PHONY: all test check demo clean cmocka tests-build bench eval
 all: $(BUILD)/skeltrack $(CORE_LIB)
 
-$(BUILD)/core/%.o: core/src/%.c $(wildcard core/include/skeltrack/*.h)
+$(BUILD)/core/%.o: core/src/%.c $(wildcard core/include/skeltrack/*.h core/src/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS_CORE) $(CFLAGS_CORE) -c $< -o $@
 
@@ -174,12 +174,3 @@ $(HUB_BUILD)/libm-probe-host: port/tools/libm_probe.c
 	@mkdir -p $(dir $@)
 	$(CC) -DPROBE_HOST $(CFLAGS_HOST) -o $@ $< -lm
 
-# "port libm" mode of hub-test: atan2f/acosf from port/tools/sk_mathf.c on both sides
-$(HUB_BUILD)/skeltrack-hub-pm.elf: $(HUB_OBJ) $(HUB_BUILD)/obj/port/tools/sk_mathf.o port/hub/hub.ld
-	$(ARM_CC) $(HUB_ARCH) -nostartfiles --specs=nano.specs -T port/hub/hub.ld -Wl,--gc-sections \
-	    -Wl,-Map=$(HUB_BUILD)/skeltrack-hub-pm.map -o $@ $(HUB_OBJ) $(HUB_BUILD)/obj/port/tools/sk_mathf.o -lm
-$(HUB_BUILD)/host-sk_mathf.o: port/tools/sk_mathf.c
-	@mkdir -p $(dir $@)
-	$(CC) $(STD) $(WARN) $(OPT) $(FPFLAGS) -c $< -o $@
-$(HUB_BUILD)/skeltrack-pm: $(BUILD)/sim/main.o $(HUB_BUILD)/host-sk_mathf.o $(SIM_LIB) $(CORE_LIB)
-	$(CC) $(CFLAGS_HOST) -o $@ $^ $(LDLIBS_HOST)

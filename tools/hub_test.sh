@@ -3,13 +3,12 @@
 # hub firmware under qemu, one synthetic sheep recording (3 s at 300 Hz,
 # 36 markers), outputs compared (docs/hub.md).
 #
-#  1. newlib build (the shipped firmware: newlib's libm) vs `skeltrack serve`
-#     (glibc's libm): labels, statuses and counts must be identical on every
-#     frame; pose differences are reported (not bit-identical: atan2f differs
-#     by 1 ulp between the libraries, see the libm probe below).
-#  2. "port libm" build: the same two programs with atan2f/acosf from
-#     port/tools/sk_mathf.c linked ahead of both C libraries: must be equal
-#     within 1e-5 m; reported BIT-IDENTICAL when it is.
+#  1. the shipped firmware (newlib) vs `skeltrack serve` (glibc): labels,
+#     statuses and counts must be identical on every frame and poses equal
+#     within 1e-5 m; reported BIT-IDENTICAL when they are. The core computes
+#     atan2f/acosf itself (core/src/sk_mathf.c) because the two C libraries
+#     differ there; the probe (3) shows that the functions it still takes
+#     from libm agree.
 #  3. the libm probe: which of sqrtf sinf cosf atan2f acosf expf differ
 #     between newlib (qemu) and the host libc, on 20000 arguments each.
 #  4. instructions per frame: the newlib run under qemu -icount shift=0.
@@ -35,8 +34,8 @@ printf '#include <math.h>\nint main(void){return 0;}\n' | "$ARM_CC" -mcpu=cortex
 H=$BUILD/hub
 T=$H/test
 mkdir -p "$T"
-"$MAKE" --no-print-directory -j2 BUILD="$BUILD" all firmware "$H/hub-compare" "$H/skeltrack-pm" \
-    "$H/skeltrack-hub-pm.elf" "$H/libm-probe.elf" "$H/libm-probe-host" >"$T/build.log" 2>&1 ||
+"$MAKE" --no-print-directory -j2 BUILD="$BUILD" all firmware "$H/hub-compare" \
+    "$H/libm-probe.elf" "$H/libm-probe-host" >"$T/build.log" 2>&1 ||
     { tail -n 30 "$T/build.log"; echo "hub-test: FAIL build"; exit 1; }
 if grep -E 'warning:' "$T/build.log" | grep -q .; then
     grep -E 'warning:' "$T/build.log"; echo "hub-test: FAIL warnings in the build"; exit 1
@@ -54,13 +53,13 @@ qemu_run() { # ELF RESULTS LOG [icount]
         -kernel "$1" >"$3" 2>&1
 }
 
-# 1. shipped firmware (newlib libm) vs host (glibc libm); -icount for 4.
+# 1. shipped firmware (newlib) vs host (glibc); -icount for 4.
 qemu_run "$H/skeltrack-hub.elf" "$T/hub.skw" "$T/hub.log" "-icount shift=0" ||
     { cat "$T/hub.log"; echo "hub-test: FAIL firmware run"; exit 1; }
 "$BUILD/skeltrack" serve --in "$T/frames.skw" --out "$T/host.skw" --model sheep --init tpose --quiet >"$T/host.txt" ||
     { echo "hub-test: FAIL host serve"; exit 1; }
-"$H/hub-compare" "$T/host.skw" "$T/hub.skw" >"$T/cmp-newlib.txt"
-echo "== newlib firmware vs host (glibc):"
+if "$H/hub-compare" "$T/host.skw" "$T/hub.skw" 1e-5 >"$T/cmp-newlib.txt"; then :; else fail=1; fi
+echo "== firmware (newlib) vs host (glibc):"
 sed 's/^/   /' "$T/cmp-newlib.txt"
 if ! grep -q '^frames_with_label_differences: 0$' "$T/cmp-newlib.txt" ||
     ! grep -q '^frames_with_status_or_count_differences: 0$' "$T/cmp-newlib.txt" ||
@@ -68,15 +67,6 @@ if ! grep -q '^frames_with_label_differences: 0$' "$T/cmp-newlib.txt" ||
     echo "hub-test: FAIL labels or statuses differ (newlib build)"
     fail=1
 fi
-
-# 2. the same with one libm for atan2f/acosf on both sides
-qemu_run "$H/skeltrack-hub-pm.elf" "$T/hub-pm.skw" "$T/hub-pm.log" ||
-    { cat "$T/hub-pm.log"; echo "hub-test: FAIL firmware run (port libm)"; exit 1; }
-"$H/skeltrack-pm" serve --in "$T/frames.skw" --out "$T/host-pm.skw" --model sheep --init tpose --quiet >/dev/null ||
-    { echo "hub-test: FAIL host serve (port libm)"; exit 1; }
-echo "== port-libm firmware vs host:"
-if "$H/hub-compare" "$T/host-pm.skw" "$T/hub-pm.skw" 1e-5 >"$T/cmp-pm.txt"; then :; else fail=1; fi
-sed 's/^/   /' "$T/cmp-pm.txt"
 
 # 3. libm probe
 ( cd "$T" && timeout 120 "$QEMU_ARM" -M mps2-an500 -nographic -monitor none -serial null \
@@ -117,9 +107,9 @@ if grep -qE '(^| )(malloc|_malloc_r|free|_free_r|_sbrk|calloc|realloc)( |$)' "$H
     echo "hub-test: FAIL the firmware map references the heap"
     fail=1
 fi
-if grep -q '^result: BIT-IDENTICAL' "$T/cmp-pm.txt"; then verdict="bit-identical (port libm for atan2f/acosf)"; else verdict="within 1e-5 m (port libm)"; fi
+if grep -q '^result: BIT-IDENTICAL' "$T/cmp-newlib.txt"; then verdict="poses BIT-IDENTICAL"; else verdict="poses within 1e-5 m, not bit-identical ($(sed -n 's/^max_joint_diff_m: //p' "$T/cmp-newlib.txt") m)"; fi
 if [ "$fail" -ne 0 ]; then
     echo "hub-test: FAIL"
     exit 1
 fi
-echo "hub-test: PASS host and firmware: identical labels (newlib build, poses $(sed -n 's/^max_joint_diff_m: //p' "$T/cmp-newlib.txt") m apart); $verdict"
+echo "hub-test: PASS shipped firmware and host: identical labels, $verdict"

@@ -26,6 +26,7 @@
 #include <stddef.h>
 
 #include "skeltrack/sk_kmeans.h"
+#include "sk_mathf.h"
 
 #define KM_MIN_POINTS 10U      /* valid points of the frame */
 #define KM_MIN_BELOW 6U        /* points below the centre of mass */
@@ -248,7 +249,7 @@ static sk_vec3_t leg_axis(const km_cluster_t *cl, const uint32_t *leg)
         syy += dy * dy;
         sxy += dx * dy;
     }
-    ang = 0.5f * atan2f(2.0f * sxy, sxx - syy);
+    ang = 0.5f * sk_atan2f(2.0f * sxy, sxx - syy);
     return sk_vec3(cosf(ang), sinf(ang), 0.0f);
 }
 
@@ -463,7 +464,7 @@ static void hypotheses(sk_tracker_t *t, const km_cloud_t *c, const km_roles_t *r
             for (i = 0U; i < KM_LEGS; i++) {
                 hy->hoof[i] = cl[o[i]].low;
             }
-            hy->yaw = atan2f(fwd.y, fwd.x);
+            hy->yaw = sk_atan2f(fwd.y, fwd.x);
             hy->h = use ? trunk_height(t, c, r, hy, fwd) : 0.0f;
             if (use && (hy->h > 0.05f) && (hy->h < 5.0f)) {
                 for (i = 0U; i < KM_LEGS; i++) {

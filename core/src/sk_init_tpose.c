@@ -17,6 +17,7 @@
 #include <stddef.h>
 
 #include "skeltrack/sk_linalg.h"
+#include "sk_mathf.h"
 
 #define TP_ICP_ITERS 6U
 #define TP_ICP_MAX_ITERS 20U
@@ -112,7 +113,7 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
             k = j - 1U;
         }
     }
-    c->yaw = atan2f(evec[3U + k], evec[k]);
+    c->yaw = sk_atan2f(evec[3U + k], evec[k]);
     /* feet point forward: the lowest tenth of the cloud lies ahead of the
      * body's vertical axis when standing */
     {
@@ -134,7 +135,7 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
             fy = (fy / (float)nf) - c->cy;
             if (((fx * fx) + (fy * fy)) > (0.02f * 0.02f)) {
                 c->have_feet = true;
-                c->yaw_feet = atan2f(fy, fx);
+                c->yaw_feet = sk_atan2f(fy, fx);
             }
         }
     }

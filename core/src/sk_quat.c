@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "skeltrack/sk_config.h"
+#include "sk_mathf.h"
 
 static sk_quat_t quat_make(float w, float x, float y, float z)
 {
@@ -101,7 +102,7 @@ sk_vec3_t sk_quat_to_rotvec(sk_quat_t q)
     if (!(sn > 1.0e-7f)) {
         r = sk_vec3(2.0f * u.x, 2.0f * u.y, 2.0f * u.z);
     } else {
-        float ang = 2.0f * atan2f(sn, u.w);
+        float ang = 2.0f * sk_atan2f(sn, u.w);
         float k = ang / sn;
         r = sk_vec3(u.x * k, u.y * k, u.z * k);
     }
@@ -216,7 +217,7 @@ sk_quat_t sk_quat_slerp(sk_quat_t a, sk_quat_t b, float t)
         q = quat_make(a.w + (tt * (bb.w - a.w)), a.x + (tt * (bb.x - a.x)), a.y + (tt * (bb.y - a.y)),
                       a.z + (tt * (bb.z - a.z)));
     } else {
-        float th = acosf(clampf(d, -1.0f, 1.0f));
+        float th = sk_acosf(clampf(d, -1.0f, 1.0f));
         float sn = sinf(th);
         float wa = sinf((1.0f - tt) * th) / sn; /* sn > sin(acos(0.9995)) > 0.03 */
         float wb = sinf(tt * th) / sn;
@@ -230,5 +231,5 @@ sk_quat_t sk_quat_slerp(sk_quat_t a, sk_quat_t b, float t)
 float sk_quat_angle(sk_quat_t a, sk_quat_t b)
 {
     float d = fabsf(sk_quat_dot(a, b));
-    return 2.0f * acosf(clampf(d, 0.0f, 1.0f));
+    return 2.0f * sk_acosf(clampf(d, 0.0f, 1.0f));
 }
