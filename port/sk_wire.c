@@ -316,13 +316,28 @@ sk_status_t sk_wire_decode_result(const uint8_t *buf, size_t len, sk_wire_result
     out->lambda50 = get_f32(buf, 40U);
     out->n_labeled = get_u32(buf, 44U);
     out->n_ghosts = get_u32(buf, 48U);
+    /* counts of the labels that follow: neither may exceed them */
+    if ((out->n_labeled > n_obs) || (out->n_ghosts > (n_obs - out->n_labeled))) {
+        (void)memset(out, 0, sizeof *out);
+        return SK_E_FORMAT;
+    }
     at = SK_WIRE_RESULT_FIXED;
     for (i = 0U; i < n_obs; i++) {
         uint16_t u = (uint16_t)get_u16(buf, at);
         (void)memcpy(&out->label[i], &u, sizeof u);
+        /* a marker id below n_markers (255: 255 or more markers) or SK_LABEL_* */
+        if ((out->label[i] < SK_WIRE_LABEL_MIN) ||
+            ((out->n_markers < 255U) && (out->label[i] >= (int16_t)out->n_markers))) {
+            (void)memset(out, 0, sizeof *out);
+            return SK_E_FORMAT;
+        }
         at += 2U;
     }
     if ((n_obs & 1U) != 0U) {
+        if (get_u16(buf, at) != 0U) {
+            (void)memset(out, 0, sizeof *out);
+            return SK_E_FORMAT;
+        }
         at += 2U;
     }
     if (ns > 0U) {

@@ -32,6 +32,7 @@
 #define SK_WIRE_MAX_JOINTS 128U
 #define SK_WIRE_MAX_BYTES 16384U   /* no packet is larger */
 #define SK_WIRE_RESULT_FIXED 52U   /* header + fixed part of a result */
+#define SK_WIRE_LABEL_MIN SK_LABEL_NONE /* lowest SK_LABEL_* value a result carries */
 
 #define SK_WIRE_FRAME 1U
 #define SK_WIRE_RESULT 2U

@@ -50,7 +50,6 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
     const int quad = m->body == (uint32_t)SK_BODY_QUADRUPED;
     int count[SK_MAX_SEGMENTS];
     double w[SK_MAX_SEGMENTS];
-    double wsum = 0.0;
     int used = 0;
     uint32_t s;
     int k;
@@ -63,7 +62,6 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
     for (s = 0; s < m->n_segments; s++) {
         double L = (double)sk_vec3_norm(m->seg[s].end_m);
         w[s] = 2.0 * SYNTH_PI * (double)m->seg[s].radius_m * (L > 0.02 ? L : 0.02);
-        wsum += w[s];
     }
     if ((uint32_t)K >= m->n_segments) {
         for (s = 0; s < m->n_segments; s++) {

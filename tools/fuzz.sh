@@ -44,7 +44,7 @@ CFLAGS="-std=c99 -D_POSIX_C_SOURCE=200809L -g -O2 -ffp-contract=off -fno-fast-ma
 INC="-Icore/include -Iport -Isim"
 
 # ---- libraries: core and sim, instrumented for coverage --------------------------
-SRCS=$(ls core/src/*.c; ls sim/*.c | grep -v -E '^sim/(main|cmd_[a-z_]+)\.c$')
+SRCS=$(ls core/src/*.c port/sk_wire.c; ls sim/*.c | grep -v -E '^sim/(main|cmd_[a-z_]+)\.c$')
 HDR_NEWEST=$(ls -t core/include/skeltrack/*.h sim/*.h port/*.h tools/fuzz.sh 2>/dev/null | head -n 1)
 todo=()
 for s in $SRCS; do
@@ -60,7 +60,7 @@ if [ "${#todo[@]}" -gt 0 ]; then
 fi
 rm -f "$FUZZ_DIR/libcore.a" "$FUZZ_DIR/libsim.a"
 ar rcs "$FUZZ_DIR/libcore.a" "$FUZZ_DIR"/obj/core_src_*.o || exit 1
-ar rcs "$FUZZ_DIR/libsim.a" "$FUZZ_DIR"/obj/sim_*.o || exit 1
+ar rcs "$FUZZ_DIR/libsim.a" "$FUZZ_DIR"/obj/sim_*.o "$FUZZ_DIR"/obj/port_*.o || exit 1
 LIBS="$FUZZ_DIR/libsim.a $FUZZ_DIR/libcore.a -lm -lpthread"
 
 # ---- targets --------------------------------------------------------------------

@@ -5,6 +5,8 @@
 *   OUT/corpus_fuzz_modelfile/NAME.model  the built-in models (modelfile_write)
 *   OUT/corpus_fuzz_tracker/NAME.bin      frames of short synthetic recordings in
  *                                      the input format of fuzz_tracker.c
+ *   OUT/corpus_fuzz_wire/NAME.skw         wire packets (frames, a result, end),
+ *                                      one alone and several back to back
  * Usage: seed_gen OUT   (the directories must exist)
  * Host tooling, not a fuzz target (its name does not start with fuzz_).
  */
@@ -17,6 +19,8 @@
 #include "modelfile.h"
 #include "rec.h"
 #include "synth.h"
+#include "sk_wire.h"
+#include "skeltrack/sk_skeleton.h"
 
 static FILE *open_out(const char *dir, const char *sub, const char *name)
 {
@@ -87,6 +91,59 @@ static void synth_one(const char *dir, const char *model, double seconds, uint64
         exit(1);
     }
     (void)dir;
+}
+
+/* Wire seeds: frame packets of the first frames of r, then a result packet
+ * labeling them, then the end packet; and the first frame alone. */
+static void write_wire_seeds(const char *dir, const rec_t *r)
+{
+    static uint8_t pkt[SK_WIRE_MAX_BYTES];
+    static float xyz[3 * SK_WIRE_MAX_POINTS];
+    static sk_result_t res;
+    FILE *all = open_out(dir, "corpus_fuzz_wire", "stream.skw");
+    long fr;
+    size_t len = 0;
+    uint32_t n = 0;
+    for (fr = 0; fr < 6 && fr < r->n_frames; fr++) {
+        int p;
+        n = 0;
+        for (p = 0; p < r->n_points && n < SK_WIRE_MAX_POINTS; p++) {
+            if (!rec_present(r, fr, p)) continue;
+            memcpy(&xyz[3 * n], rec_at_c(r, fr, p), 3 * sizeof(float));
+            n++;
+        }
+        if (sk_wire_encode_frame(pkt, sizeof pkt, (uint32_t)fr, (int64_t)fr * 3333, n, xyz, &len) != SK_OK) exit(1);
+        fwrite(pkt, 1, len, all);
+        if (fr == 0) {
+            FILE *one = open_out(dir, "corpus_fuzz_wire", "frame.skw");
+            fwrite(pkt, 1, len, one);
+            fclose(one);
+        }
+    }
+    memset(&res, 0, sizeof res);
+    res.n_obs = n;
+    res.n_markers = n;
+    for (uint32_t i = 0; i < n; i++) {
+        res.label[i] = (int16_t)((i % 5U == 4U) ? SK_LABEL_GHOST : (int16_t)i);
+        if (res.label[i] >= 0) res.n_labeled++; else res.n_ghosts++;
+    }
+    res.pose_valid = true;
+    {
+        const sk_model_t *m = sk_model_builtin("sheep");
+        if (m == NULL) exit(1);
+        sk_pose_rest(m, &res.pose);
+        res.n_joints = m->n_joints;
+        if (sk_wire_encode_result(pkt, sizeof pkt, 5U, &res, m->n_segments, &len) != SK_OK) exit(1);
+    }
+    fwrite(pkt, 1, len, all);
+    {
+        FILE *one = open_out(dir, "corpus_fuzz_wire", "result.skw");
+        fwrite(pkt, 1, len, one);
+        fclose(one);
+    }
+    if (sk_wire_encode_end(pkt, sizeof pkt, 6U, &len) != SK_OK) exit(1);
+    fwrite(pkt, 1, len, all);
+    fclose(all);
 }
 
 int main(int argc, char **argv)
@@ -169,6 +226,7 @@ int main(int argc, char **argv)
             fclose(f);
         }
     }
+    write_wire_seeds(dir, &rs.rec);
     synth_result_free(&rs);
     synth_result_free(&rh);
     return 0;
