@@ -25,6 +25,13 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
 /* Stage 1; returns the common shift of the cloud it applied (zero mostly). */
 sk_vec3_t sk_label_stage_pred(sk_tracker_t *t);
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
+/* Re-acquisition: clear every label, then label every active marker from its
+ * position on the skeleton's current frames (t->frames) within gate_m. With
+ * shift_out, the predictions are first moved by the common shift of the
+ * cloud (centroids, then translation ICP), which is returned. */
+uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out);
+/* largest common shift the re-acquisition follows (a capture volume) */
+#define SK_REACQ_SHIFT_MAX_M 50.0f
 /* Exchange stage-1 labels of nearby markers on different segments when the
  * skeleton's prediction clearly prefers it; returns the exchanges made. */
 uint32_t sk_label_swap_check(sk_tracker_t *t);

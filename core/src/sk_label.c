@@ -115,7 +115,7 @@ static sk_vec3_t nn_median(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_ro
  * points and of the predictions, then refine a few times by the median
  * displacement to the nearest point (a translation-only ICP). Returns the
  * shift, zero when there is no clear one. */
-static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows)
+static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_rows, float max_m)
 {
     sk_vec3_t cp = sk_vec3(0.0f, 0.0f, 0.0f);
     sk_vec3_t co = sk_vec3(0.0f, 0.0f, 0.0f);
@@ -140,7 +140,7 @@ static sk_vec3_t common_shift(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n
             sk_vec3_t med = nn_median(t, pred, n_rows, shift, radius, &n);
             shift = sk_vec3_add(shift, med);
         }
-        if ((n < 4U) || !(sk_vec3_norm(shift) <= t->params.shift_max_m)) {
+        if ((n < 4U) || !(sk_vec3_norm(shift) <= max_m)) {
             shift = sk_vec3(0.0f, 0.0f, 0.0f);
         }
     }
@@ -182,7 +182,7 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
     if ((n_rows >= 4U) && ((2U * made) < n_rows)) {
         /* most predictions found nothing: try them shifted by the cloud's
          * common motion, and keep that if it explains more */
-        shift = common_shift(t, pred, n_rows);
+        shift = common_shift(t, pred, n_rows, t->params.shift_max_m);
         if (sk_vec3_norm(shift) > t->params.gate_pred_m) {
             uint32_t i;
             clear_labels(t);
@@ -204,6 +204,34 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
         }
     }
     return shift;
+}
+
+uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
+{
+    uint32_t n_rows = 0U;
+    uint32_t m;
+    sk_vec3_t *pred = t->iw.pred;
+    float *gate = t->iw.gate;
+    clear_labels(t);
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if (mk->active != 0U) {
+            pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
+            gate[n_rows] = gate_m;
+            t->rows[n_rows] = (int16_t)m;
+            n_rows++;
+        }
+    }
+    if (shift_out != NULL) {
+        uint32_t i;
+        /* the body may be anywhere in the volume after a gap */
+        sk_vec3_t shift = common_shift(t, pred, n_rows, SK_REACQ_SHIFT_MAX_M);
+        for (i = 0U; i < n_rows; i++) {
+            pred[i] = sk_vec3_add(pred[i], shift);
+        }
+        *shift_out = shift;
+    }
+    return assign_gated(t, pred, gate, n_rows);
 }
 
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)

@@ -9,6 +9,13 @@
 #include <stddef.h>
 #include <string.h>
 
+/* a gap longer than this (s) makes the velocities meaningless */
+#define SK_GAP_S 0.1f
+/* ICP passes and headings of the re-acquisition */
+#define SK_REACQ_ITER 4U
+#define SK_REACQ_YAWS 8U
+#define SK_PI_F 3.14159265358979f
+
 static void params_fill(sk_params_t *p)
 {
     p->init_method = SK_INIT_TPOSE;
@@ -434,7 +441,8 @@ static void result_clear(sk_result_t *out, int64_t t_us, uint32_t n_obs)
 static void predict_pose(sk_tracker_t *t)
 {
     t->pose_pred = t->pose;
-    if (t->have_vel) {
+    /* after a gap the velocities say nothing about this frame */
+    if (t->have_vel && (t->dt_s <= SK_GAP_S)) {
         uint32_t s;
         t->pose_pred.root_m = sk_vec3_add(t->pose.root_m, sk_vec3_scale(t->vel_root_mps, t->dt_s));
         for (s = 0U; s < t->model.n_segments; s++) {
@@ -476,7 +484,7 @@ static void update_velocity(sk_tracker_t *t, bool ok)
 {
     uint32_t s;
     float a = t->params.vel_alpha;
-    if (ok && (t->dt_s > 0.0f) && (t->dt_s < 0.1f)) {
+    if (ok && (t->dt_s > 0.0f) && (t->dt_s <= SK_GAP_S)) {
         float inv = 1.0f / t->dt_s;
         sk_vec3_t vr = sk_vec3_scale(sk_vec3_sub(t->pose.root_m, t->pose_prev.root_m), inv);
         float b = t->have_vel ? a : 1.0f;
@@ -496,6 +504,124 @@ static void update_velocity(sk_tracker_t *t, bool ok)
     }
 }
 
+/* One re-acquisition hypothesis: the start pose turned by yaw about the
+ * vertical through its root, moved by the cloud's common shift, then labeled
+ * and solved again with shrinking gates. Leaves the result in t->pose (and
+ * t->frames, the labels); returns the markers labeled at the end and their
+ * mean squared residual in *msr. */
+static uint32_t reacquire_try(sk_tracker_t *t, const sk_pose_t *start, float yaw, float *msr)
+{
+    static const float gates_m[SK_REACQ_ITER] = {0.25f, 0.15f, 0.10f, 0.07f};
+    sk_pose_t prior;
+    sk_solve_info_t info;
+    sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
+    uint32_t made;
+    uint32_t it;
+    t->pose = *start;
+    if (fabsf(yaw) > 0.0f) {
+        (void)sk_quat_normalize(sk_quat_mul(sk_quat_from_axis_angle(sk_vec3(0.0f, 0.0f, 1.0f), yaw), start->q[0]),
+                                &t->pose.q[0]);
+    }
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    made = sk_label_reacquire(t, gates_m[0], &shift);
+    t->pose.root_m = sk_vec3_add(t->pose.root_m, shift);
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    info.cost_data = 0.0f;
+    for (it = 0U; (it < SK_REACQ_ITER) && (made >= 3U); it++) {
+        uint32_t n_tg;
+        made = sk_label_reacquire(t, gates_m[it], NULL);
+        n_tg = collect_targets(t);
+        if (n_tg >= 3U) {
+            prior = t->pose;
+            if (sk_tracker_solve(t, n_tg, &t->pose, &prior, &info) != SK_OK) {
+                t->pose = prior;
+                (void)sk_fk(&t->model, &t->pose, &t->frames);
+            }
+        }
+    }
+    made = sk_label_reacquire(t, t->params.gate_skel_wide_m, NULL);
+    *msr = 0.0f;
+    if (made > 0U) {
+        uint32_t m;
+        float sum = 0.0f;
+        for (m = 0U; m < t->n_markers; m++) {
+            int16_t o = t->marker_obs[m];
+            if (o >= 0) {
+                sum += sk_vec3_dist2(sk_frames_point(&t->frames, t->marker[m].segment, t->marker[m].off_m), t->obs[o]);
+            }
+        }
+        *msr = sum / (float)made;
+    }
+    if (!pose_is_finite(t)) {
+        made = 0U;
+    }
+    return made;
+}
+
+/* Re-acquisition when the previous frame's labels explain less than half of
+ * the markers seen then (a gap in the stream, every marker hidden for a
+ * while, a jump the common shift missed): the skeleton is placed on the cloud
+ * again from its last pose, under SK_REACQ_YAWS headings (the subject may
+ * have turned), by ICP over the whole body (joints free to move), so markers
+ * are found from their places on the body rather than from where they were.
+ * The hypothesis that labels most markers (then: lowest residual) wins; it
+ * is kept only when it labels more than stage 1 did and at least half of the
+ * active markers. Returns true when kept. */
+static bool reacquire(sk_tracker_t *t, uint32_t n_active)
+{
+    sk_pose_t start = t->pose;
+    sk_pose_t best;
+    int16_t kept[SK_MAX_MARKERS];
+    uint32_t had = 0U;
+    uint32_t best_made = 0U;
+    float best_msr = 0.0f;
+    uint32_t k;
+    uint32_t m;
+    bool better;
+    for (m = 0U; m < t->n_markers; m++) {
+        kept[m] = t->marker_obs[m];
+        had += (t->marker_obs[m] >= 0) ? 1U : 0U;
+    }
+    best = start;
+    for (k = 0U; k < SK_REACQ_YAWS; k++) {
+        /* 0, +45, -45, +90, -90, +135, -135, 180 degrees */
+        uint32_t eighths = (k + 1U) / 2U;
+        float step = (float)eighths * (0.25f * SK_PI_F);
+        float yaw = ((k % 2U) == 1U) ? step : -step;
+        float msr = 0.0f;
+        uint32_t made = reacquire_try(t, &start, yaw, &msr);
+        if ((made > best_made) || ((made == best_made) && (made > 0U) && (msr < best_msr))) {
+            best_made = made;
+            best_msr = msr;
+            best = t->pose;
+        }
+    }
+    t->pose = best;
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    better = (best_made > had) && ((2U * best_made) >= n_active);
+    if (better) {
+        (void)sk_label_reacquire(t, t->params.gate_skel_wide_m, NULL);
+        t->count.reacquisitions++;
+    } else {
+        /* keep what stage 1 found */
+        t->pose = start;
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+        for (m = 0U; m < t->n_markers; m++) {
+            int16_t o = t->marker_obs[m];
+            if (o >= 0) {
+                t->obs_label[o] = SK_LABEL_NONE;
+            }
+        }
+        for (m = 0U; m < t->n_markers; m++) {
+            t->marker_obs[m] = kept[m];
+            if (kept[m] >= 0) {
+                t->obs_label[kept[m]] = (int16_t)m;
+            }
+        }
+    }
+    return better;
+}
+
 static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
 {
     sk_solve_info_t info;
@@ -504,7 +630,8 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     uint32_t n_tg;
     uint32_t m;
     uint32_t n_active = 0U;
-    uint32_t n_lab;
+    uint32_t n_seen = 0U;
+    uint32_t n_lab = 0U;
     float rms = 0.0f;
     bool bad;
     bool pose_ok = true;
@@ -513,6 +640,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     for (m = 0U; m < t->n_markers; m++) {
         t->marker_obs[m] = -1;
         n_active += t->marker[m].active;
+        n_seen += ((t->marker[m].active != 0U) && (t->marker[m].seen_last != 0U)) ? 1U : 0U;
     }
     /* 1. labeling from the previous frame, then the skeleton */
     shift = sk_label_stage_pred(t);
@@ -523,6 +651,16 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         t->pose_prev.root_m = t->pose.root_m;
         t->pose_pred = t->pose;
         (void)sk_fk(&t->model, &t->pose, &t->frames);
+    }
+    for (m = 0U; m < t->n_markers; m++) {
+        n_lab += (t->marker_obs[m] >= 0) ? 1U : 0U;
+    }
+    if ((n_active >= 4U) && ((n_seen < 3U) || ((2U * n_lab) < n_seen))) {
+        /* the previous frame explains little of this one: find the body */
+        if (reacquire(t, n_active)) {
+            t->pose_prev = t->pose;
+            t->pose_pred = t->pose;
+        }
     }
     (void)sk_label_swap_check(t);
     n_tg = collect_targets(t);
@@ -615,7 +753,7 @@ static void frame_time(sk_tracker_t *t, int64_t t_us)
         int64_t d_us = t_us - t->t_prev_us;
         float dt = (float)d_us * 1.0e-6f;
         t->dt_s = (dt < 0.5f) ? dt : 0.5f;
-        if (dt > 0.1f) {
+        if (dt > SK_GAP_S) {
             /* a long gap: velocities mean nothing any more */
             uint32_t m;
             for (m = 0U; m < t->n_markers; m++) {

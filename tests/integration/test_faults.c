@@ -436,8 +436,9 @@ static void did_text(const case_t *c, const outcome_t *o, char *buf, size_t len)
     int k = 0;
     k += snprintf(buf + k, len - (size_t)k, "window %ld fr: bad %ld, empty %ld, time %ld, not-init %ld, ok %ld; ",
                   o->win_frames, o->win_bad, o->win_empty, o->win_time, o->win_notinit, o->win_ok);
-    k += snprintf(buf + k, len - (size_t)k, "lost %u, inits %u, shifts %u, new %u, reacq %u",
-                  o->cnt.lost_events, o->cnt.inits, o->cnt.shifts, o->cnt.new_markers, o->cnt.reacquired);
+    k += snprintf(buf + k, len - (size_t)k, "lost %u, inits %u, shifts %u, body found again %u, new %u, reacq %u",
+                  o->cnt.lost_events, o->cnt.inits, o->cnt.shifts, o->cnt.reacquisitions, o->cnt.new_markers,
+                  o->cnt.reacquired);
     if (o->reseeds > 0) k += snprintf(buf + k, len - (size_t)k, ", external pose given again %ld x", o->reseeds);
     if (c->fault == F_REPEAT) {
         k += snprintf(buf + k, len - (size_t)k, "; repeats %ld -> SK_E_TIME %ld", o->repeat_steps, o->repeat_time);
@@ -558,15 +559,15 @@ CASE(s_ext_ghosts, g_sheep, F_GHOSTS, HE, 30)
 CASE(h_ext_repeat, g_human, F_REPEAT, HE, 10)
 CASE(h_tp_repeat, g_human, F_REPEAT, HT, 10)
 CASE(s_ext_repeat, g_sheep, F_REPEAT, HE, 30)
-CASE(h_ext_drop, g_human, F_DROP, HE, 150)
-CASE(h_tp_drop, g_human, F_DROP, HT, 500)
+CASE(h_ext_drop, g_human, F_DROP, HE, 10)
+CASE(h_tp_drop, g_human, F_DROP, HT, 10)
 CASE(s_ext_drop, g_sheep, F_DROP, HE, 30)
 CASE(h_ext_backg, g_human, F_BACK_GLITCH, HE, 10)
 CASE(h_tp_backg, g_human, F_BACK_GLITCH, HT, 10)
 CASE(s_ext_backg, g_sheep, F_BACK_GLITCH, HE, 30)
-CASEB(h_ext_backs, g_human, F_BACK_STEP, HE, 100000, "BUG-B: after a 1 s gap the track stays partial (~1/3 labeled) and is never declared lost")
-CASEB(h_tp_backs, g_human, F_BACK_STEP, HT, 100000, "BUG-B: after a 1 s gap the track stays partial (~1/3 labeled) and is never declared lost")
-CASE(s_ext_backs, g_sheep, F_BACK_STEP, HE, 60)
+CASE(h_ext_backs, g_human, F_BACK_STEP, HE, 10)
+CASE(h_tp_backs, g_human, F_BACK_STEP, HT, 10)
+CASE(s_ext_backs, g_sheep, F_BACK_STEP, HE, 30)
 CASE(h_ext_leave, g_human, F_LEAVE, HE, 0)
 CASE(h_tp_leave, g_human, F_LEAVE, HT, 20)
 CASE(s_ext_leave, g_sheep, F_LEAVE, HE, 0)
