@@ -89,6 +89,31 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
             }
         }
     }
+    /* a biped gets the per-segment counts of a standard full-body protocol
+     * (CMU's 41-marker set: 4 head, C7, T10/CLAV/STRN/RBAK, 4 pelvis, per
+     * side shoulder + upper arm, elbow + forearm, 2 wrist + finger, knee +
+     * thigh, shin + ankle, heel + toe + MT5), filled in priority order (feet,
+     * hands, head, pelvis, the rest) as far as the marker budget goes; a
+     * segment with one or two markers cannot fix its own rotation, which no
+     * capture protocol accepts for the feet and hands */
+    if (!quad && (m->body == (uint32_t)SK_BODY_BIPED)) {
+        static const struct {
+            const char *name;
+            int n;
+        } proto[] = {{"l_foot", 3}, {"r_foot", 3}, {"l_hand", 3}, {"r_hand", 3}, {"head", 4},
+                     {"pelvis", 4}, {"thorax", 3}, {"l_shank", 2}, {"r_shank", 2}, {"l_thigh", 2},
+                     {"r_thigh", 2}, {"l_forearm", 2}, {"r_forearm", 2}, {"l_upperarm", 2}, {"r_upperarm", 2},
+                     {"neck", 1}, {"abdomen", 1}};
+        size_t q;
+        for (q = 0; q < sizeof proto / sizeof proto[0] && used < K; q++) {
+            int32_t si = sk_model_find_segment(m, proto[q].name);
+            if (si < 0) continue;
+            while (count[si] < proto[q].n && used < K) {
+                count[si]++;
+                used++;
+            }
+        }
+    }
     /* the rest by skin area: each marker goes to a segment drawn with
      * probability proportional to area / (1 + markers already there), which
      * spreads them by size without piling onto the trunk */

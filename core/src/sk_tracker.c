@@ -602,6 +602,11 @@ static bool reacquire(sk_tracker_t *t, uint32_t n_active)
     if (better) {
         (void)sk_label_reacquire(t, t->params.gate_skel_wide_m, NULL);
         t->count.reacquisitions++;
+        /* the markers were found again, not followed: their velocities
+         * start anew from this frame */
+        for (m = 0U; m < t->n_markers; m++) {
+            t->marker[m].seen_last = 0U;
+        }
     } else {
         /* keep what stage 1 found */
         t->pose = start;
