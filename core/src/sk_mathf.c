@@ -49,11 +49,10 @@ float sk_atan2f(float y, float x)
     if ((isnan(x) != 0) || (isnan(y) != 0)) {
         r = x + y;
     } else {
-        if ((ax < 1e-38f) && (ay < 1e-38f)) {
-            r = (signbit(x) != 0) ? SK_PI_F : 0.0f;
-        } else if ((isinf(ax) != 0) && (isinf(ay) != 0)) {
+        if ((isinf(ax) != 0) && (isinf(ay) != 0)) {
             r = (signbit(x) != 0) ? SK_3PI_4_F : SK_PI_4_F;
-        } else if (isinf(ax) != 0) {
+        } else if (((ax < 1e-38f) && (ay < 1e-38f)) || (isinf(ax) != 0)) {
+            /* (0, 0) and a finite y over an infinite x lie on the x axis */
             r = (signbit(x) != 0) ? SK_PI_F : 0.0f;
         } else if (isinf(ay) != 0) {
             r = SK_PI_2_F;
