@@ -105,6 +105,26 @@ eval: all
 bench: all
 	@BUILD=$(BUILD) sh tools/bench.sh
 
+# ---- pose databases (docs/posedb.md): the defaults of --init posedb ---------
+#   make posedb     $(BUILD)/posedb/human.skdb and sheep.skdb (synthetic motion,
+#                   plus the BVH capture of $(DATA) for the human when present)
+POSEDB_DIR   = $(BUILD)/posedb
+POSEDB_THIN ?= 4
+POSEDB_BVH   = $(wildcard $(DATA)/bvh/*.bvh)
+.PHONY: posedb
+posedb: $(POSEDB_DIR)/human.skdb $(POSEDB_DIR)/sheep.skdb
+
+$(POSEDB_DIR)/human.skdb: $(BUILD)/skeltrack
+	@mkdir -p $(dir $@)
+	$(BUILD)/skeltrack posedb build --model human --thin $(POSEDB_THIN) --seeds 601-604 --seconds 30 \
+	    --from-synth tpose,apose,stand,walk,sit,jump,arms,mixed $(foreach f,$(POSEDB_BVH),--from-bvh $(f)) \
+	    --out $@ --quiet
+
+$(POSEDB_DIR)/sheep.skdb: $(BUILD)/skeltrack
+	@mkdir -p $(dir $@)
+	$(BUILD)/skeltrack posedb build --model sheep --thin $(POSEDB_THIN) --seeds 601-602 --seconds 30 \
+	    --from-synth stand,walk,trot,turn,graze,headup,headshake,stopstart,mixed --out $@ --quiet
+
 # make fuzz FUZZ_S=60: every tests/fuzz/fuzz_*.c under libFuzzer (clang), FUZZ_S
 # seconds each; objects, corpora and findings under $(BUILD)/fuzz (tools/fuzz.sh)
 FUZZ_S       ?= 60

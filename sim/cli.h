@@ -15,6 +15,8 @@ int cmd_bench(int argc, char **argv);
 int cmd_serve(int argc, char **argv);
 int cmd_replay(int argc, char **argv);
 int cmd_evalinit(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
+int cmd_view(int argc, char **argv);
 
 /* Print "skeltrack: <msg>\n" on stderr (one line; msg has no newline). */
 void cli_error(const char *fmt, ...)

@@ -7,6 +7,16 @@
  * high-water mark is measured by running the step loop in a thread whose
  * stack we own and painted beforehand. Benchmarks report; they never fail
  * on a time.
+ *
+ * Cases: the sheep (36 markers) and the human (41) with the update step on
+ * and off; a sweep over markers (12..64, sheep); a sweep over segments (the
+ * sheep with a tail chain of 0, 3 or 7 segments: 17, 20, 24 segments, the
+ * model written to a temporary model file so the generator and the tracker
+ * read the same one); and the starts alone (k-means on the sheep, the
+ * standing start on the human: a fresh tracker and one step per tried
+ * frame, as eval-init does). Instruction counts come from callgrind in
+ * tools/bench.sh (`--only KEY` runs one case for it) and are passed back
+ * with --ipf-file to land in the tables and results.json.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -17,10 +27,14 @@
 #include <string.h>
 #include <time.h>
 
+#include <unistd.h>
+
 #include "shuffle.h"
 #include "cli.h"
+#include "errfmt.h"
 #include "eval.h"
 #include "json.h"
+#include "modelfile.h"
 #include "synth.h"
 #include "skeltrack/sk_tracker.h"
 
@@ -38,12 +52,24 @@ typedef struct {
 } frames_t;
 
 typedef struct {
-    const char *name;
-    double p50_us, p99_us, max_us, mean_us, fps_median;
+    char name[96];
+    const char *sweep;   /* "main", "markers" or "segments" */
+    const char *model;   /* model name as reported */
+    int markers, segments, update;
+    double p50_us, p90_us, p99_us, max_us, mean_us, fps_median;
     long frames;
     double accuracy, lambda_mean, accel;
     long stack_bytes;
 } bench_row_t;
+
+/* A start measured alone. */
+typedef struct {
+    const char *method, *model;
+    long tried, accepted;
+    double median_ms, p90_ms, max_ms;
+} init_row_t;
+
+#define BENCH_MAX_ROWS 24
 
 static double now_us(void)
 {
@@ -90,6 +116,7 @@ static void free_frames(frames_t *fr)
 
 typedef struct {
     const synth_result_t *r;
+    const sk_model_t *model; /* the unscaled model the tracker gets */
     const frames_t *fr;
     const int *lab;
     int update;
@@ -113,7 +140,7 @@ static void *run_loop(void *arg)
     p.init_method = SK_INIT_EXTERNAL;
     p.update = a->update != 0;
     a->ok = 0;
-    if (sk_tracker_init(&g_t, &p, sk_model_builtin(a->r->params.model)) != SK_OK) return NULL;
+    if (sk_tracker_init(&g_t, &p, a->model) != SK_OK) return NULL;
     if (sk_tracker_set_pose(&g_t, &a->r->poses[0], (float)a->r->model.height_m) != SK_OK) return NULL;
     for (f = 0; f < a->fr->n_frames; f++) {
         sk_frame_t in;
@@ -178,6 +205,7 @@ static long run_measured(run_args_t *a)
 static int bench_case(const char *name, const char *model, const char *motion, int markers, double seconds,
                       uint64_t seed, int update, bench_row_t *row)
 {
+    static sk_model_t ref;
     synth_params_t sp;
     synth_result_t r;
     frames_t fr;
@@ -187,7 +215,16 @@ static int bench_case(const char *name, const char *model, const char *motion, i
     eval_label_t ev;
     memset(row, 0, sizeof *row);
     memset(&fr, 0, sizeof fr);
-    row->name = name;
+    snprintf(row->name, sizeof row->name, "%s", name);
+    row->sweep = "main";
+    row->markers = markers;
+    row->update = update;
+    if (model_load_any(model, &ref, err, sizeof err) != 0) {
+        cli_error("%s: %s", model, sim_reason(model, err, "cannot load the model"));
+        return -1;
+    }
+    row->model = strcmp(ref.name, "sheep") == 0 ? "sheep" : (strcmp(ref.name, "human") == 0 ? "human" : "variant");
+    row->segments = (int)ref.n_segments;
     synth_params_default(&sp, model);
     snprintf(sp.motion, sizeof sp.motion, "%s", motion);
     sp.seconds = seconds;
@@ -204,6 +241,7 @@ static int bench_case(const char *name, const char *model, const char *motion, i
     }
     memset(&a, 0, sizeof a);
     a.r = &r;
+    a.model = &ref;
     a.fr = &fr;
     a.lab = lab;
     a.update = update;
@@ -216,6 +254,7 @@ static int bench_case(const char *name, const char *model, const char *motion, i
         for (f = 0; f < r.n_frames; f++) sum += a.us[f];
         row->frames = r.n_frames;
         row->p50_us = eval_percentile(a.us, r.n_frames, 50.0);
+        row->p90_us = eval_percentile(a.us, r.n_frames, 90.0);
         row->p99_us = eval_percentile(a.us, r.n_frames, 99.0);
         row->max_us = eval_percentile(a.us, r.n_frames, 100.0);
         row->mean_us = sum / (double)r.n_frames;
@@ -239,15 +278,23 @@ static void print_row(FILE *f, const bench_row_t *r)
             r->p50_us, r->p99_us, r->max_us, r->accuracy, r->lambda_mean, r->accel, r->stack_bytes);
 }
 
-static void json_row(json_t *j, const bench_row_t *r)
+static void json_row(json_t *j, const bench_row_t *r, double ipf)
 {
     json_obj_begin(j, NULL);
     json_str(j, "name", r->name);
+    json_str(j, "sweep", r->sweep);
+    json_str(j, "model", r->model);
+    json_int(j, "markers", r->markers);
+    json_int(j, "segments", r->segments);
+    json_bool(j, "update", r->update);
     json_int(j, "frames", r->frames);
     json_num(j, "frames_per_s_median", r->fps_median);
     json_num(j, "p50_us", r->p50_us);
+    json_num(j, "p90_us", r->p90_us);
     json_num(j, "p99_us", r->p99_us);
     json_num(j, "max_us", r->max_us);
+    if (ipf > 0) json_num(j, "instructions_per_frame", ipf);
+    else json_null(j, "instructions_per_frame");
     json_num(j, "mean_us", r->mean_us);
     json_num(j, "labeling_accuracy", r->accuracy);
     json_num(j, "lambda50_mean", r->lambda_mean);
@@ -256,72 +303,347 @@ static void json_row(json_t *j, const bench_row_t *r)
     json_obj_end(j);
 }
 
+/* The sheep with a tail chain of n_tail segments hung from the pelvis,
+ * written as a model file (so the generator and the tracker read the same
+ * model). 0 / -1. */
+static int write_tail_variant(const char *path, int n_tail, char *err, size_t errlen)
+{
+    static sk_model_t m;
+    int k;
+    m = *sk_model_sheep();
+    if (m.n_segments + (uint32_t)n_tail > SK_MAX_SEGMENTS) {
+        sim_err(err, errlen, "%d tail segments exceed SK_MAX_SEGMENTS %u", n_tail, SK_MAX_SEGMENTS);
+        return -1;
+    }
+    for (k = 0; k < n_tail; k++) {
+        sk_segment_t *s = &m.seg[m.n_segments];
+        memset(s, 0, sizeof *s);
+        snprintf(s->name, sizeof s->name, "tail%d", k + 1);
+        s->parent = k == 0 ? 0 : (int32_t)m.n_segments - 1;
+        /* from the pelvis's rear end (tail_base, 0.18 m behind its base) down and back */
+        s->offset_m = k == 0 ? sk_vec3(-0.18f, 0.0f, 0.0f) : sk_vec3(-0.06f, 0.0f, -0.03f);
+        s->end_m = sk_vec3(-0.06f, 0.0f, -0.03f);
+        s->radius_m = 0.03f;
+        s->lim_lo_rad = sk_vec3(-0.35f, -0.35f, -0.35f);
+        s->lim_hi_rad = sk_vec3(0.35f, 0.35f, 0.35f);
+        s->role = (uint8_t)SK_ROLE_TAIL;
+        s->side = 0;
+        s->limb_level = 0;
+        m.n_segments++;
+    }
+    snprintf(m.name, sizeof m.name, "sheep_tail%d", n_tail);
+    if (sk_model_validate(&m) != SK_OK) {
+        sim_err(err, errlen, "the tail variant does not validate");
+        return -1;
+    }
+    return modelfile_write(path, &m, err, errlen);
+}
+
+static double now_ms(void)
+{
+    return now_us() * 1e-3;
+}
+
+/* A start alone on every `every`-th frame of a synthetic recording: a fresh
+ * tracker and one step per frame; times every try, counts the accepted. */
+static int bench_init(const char *model, const char *motion, double seconds, uint64_t seed, sk_init_method_t method,
+                      long every, const char *method_name, init_row_t *row)
+{
+    synth_params_t sp;
+    synth_result_t r;
+    frames_t fr;
+    int *lab = NULL;
+    char err[256];
+    double *ms;
+    long f, n = 0;
+    sk_params_t p;
+    memset(row, 0, sizeof *row);
+    memset(&fr, 0, sizeof fr);
+    row->method = method_name;
+    row->model = model;
+    synth_params_default(&sp, model);
+    snprintf(sp.motion, sizeof sp.motion, "%s", motion);
+    sp.seconds = seconds;
+    sp.seed = seed;
+    if (synth_run(&sp, &r, err, sizeof err) != 0) {
+        cli_error("bench: %s", err);
+        return -1;
+    }
+    ms = malloc(sizeof(double) * (size_t)(r.n_frames / every + 1));
+    if (!ms || build_frames(&r, &fr, &lab) != 0) {
+        free(ms);
+        free(lab);
+        free_frames(&fr);
+        synth_result_free(&r);
+        cli_error("bench: out of memory");
+        return -1;
+    }
+    sk_params_default(&p);
+    p.init_method = method;
+    for (f = 0; f < r.n_frames; f += every) {
+        sk_frame_t in;
+        double t0, t1;
+        if (sk_tracker_init(&g_t, &p, sk_model_builtin(model)) != SK_OK) break;
+        in.t_us = fr.t_us[f];
+        in.n_obs = fr.n_obs[f];
+        in.xyz = &fr.xyz[(size_t)f * SK_MAX_OBS * 3];
+        t0 = now_ms();
+        (void)sk_tracker_step(&g_t, &in, &g_res);
+        t1 = now_ms();
+        ms[n++] = t1 - t0;
+        row->accepted += (g_res.flags & SK_RF_INIT) && g_res.pose_valid;
+    }
+    row->tried = n;
+    if (n > 0) {
+        row->median_ms = eval_percentile(ms, n, 50.0);
+        row->p90_ms = eval_percentile(ms, n, 90.0);
+        row->max_ms = eval_percentile(ms, n, 100.0);
+    }
+    free(ms);
+    free(lab);
+    free_frames(&fr);
+    synth_result_free(&r);
+    return n > 0 ? 0 : -1;
+}
+
+/* The cases, by key (--only KEY, --ipf-file lines). tail >= 0: the sheep
+ * with that many tail segments, from a temporary model file. */
+typedef struct {
+    const char *key, *name, *model, *motion;
+    int markers, tail;
+    uint64_t seed;
+    int update;
+    const char *sweep;
+} case_def_t;
+
+static const case_def_t g_cases[] = {
+    {"sheep", "sheep 36 markers, walk, update on", "sheep", "walk", 36, -1, 9001, 1, "main"},
+    {"sheep-noupdate", "sheep 36 markers, walk, update off", "sheep", "walk", 36, -1, 9001, 0, "main"},
+    {"sheep-mixed", "sheep 36 markers, mixed, update on", "sheep", "mixed", 36, -1, 9002, 1, "main"},
+    {"human", "human 41 markers, walk, update on", "human", "walk", 41, -1, 9003, 1, "main"},
+    {"human-noupdate", "human 41 markers, walk, update off", "human", "walk", 41, -1, 9003, 0, "main"},
+    {"markers:12", "sheep 12 markers, walk", "sheep", "walk", 12, -1, 9004, 1, "markers"},
+    {"markers:24", "sheep 24 markers, walk", "sheep", "walk", 24, -1, 9004, 1, "markers"},
+    {"markers:36", "sheep 36 markers, walk", "sheep", "walk", 36, -1, 9004, 1, "markers"},
+    {"markers:48", "sheep 48 markers, walk", "sheep", "walk", 48, -1, 9004, 1, "markers"},
+    {"markers:64", "sheep 64 markers, walk", "sheep", "walk", 64, -1, 9004, 1, "markers"},
+    {"segments:17", "sheep, 17 segments, 36 markers, walk", "sheep", "walk", 36, 0, 9004, 1, "segments"},
+    {"segments:20", "sheep + 3 tail segments (20), 36 markers, walk", "sheep", "walk", 36, 3, 9004, 1, "segments"},
+    {"segments:24", "sheep + 7 tail segments (24), 36 markers, walk", "sheep", "walk", 36, 7, 9004, 1, "segments"},
+};
+#define N_CASES ((int)(sizeof g_cases / sizeof g_cases[0]))
+
+static int run_def(const case_def_t *c, double seconds, bench_row_t *row)
+{
+    char tmpdir[] = "/tmp/skeltrack-bench-XXXXXX", path[96], err[256];
+    int rc;
+    if (c->tail < 0) {
+        rc = bench_case(c->name, c->model, c->motion, c->markers, seconds, c->seed, c->update, row);
+    } else {
+        if (mkdtemp(tmpdir) == NULL) {
+            cli_error("%s: cannot create a temporary directory", tmpdir);
+            return -1;
+        }
+        snprintf(path, sizeof path, "%s/sheep_tail%d.model", tmpdir, c->tail);
+        if (write_tail_variant(path, c->tail, err, sizeof err) != 0) {
+            cli_error("%s: %s", path, err);
+            (void)rmdir(tmpdir);
+            return -1;
+        }
+        rc = bench_case(c->name, path, c->motion, c->markers, seconds, c->seed, c->update, row);
+        (void)remove(path);
+        (void)rmdir(tmpdir);
+    }
+    row->sweep = c->sweep;
+    return rc;
+}
+
+/* Instructions per frame by case key from "KEY VALUE" lines; -1 unknown. */
+static double ipf_lookup(const char *path, const char *key)
+{
+    FILE *f;
+    char k[64];
+    double v, found = -1.0;
+    if (!path) return -1.0;
+    f = fopen(path, "r");
+    if (!f) return -1.0;
+    while (fscanf(f, "%63s %lf", k, &v) == 2) {
+        if (!strcmp(k, key)) found = v;
+    }
+    fclose(f);
+    return found;
+}
+
+static void usage(FILE *f)
+{
+    int i;
+    fprintf(f, "usage: skeltrack bench [--seconds S] [--quick] [--only KEY] [--json OUT.json] [--md OUT.md]\n"
+               "                       [--ipf-file FILE]\n"
+               "  --quick        the warm-up and the sheep 36-marker case only\n"
+               "  --only KEY     one case (no warm-up, no extras), for callgrind; prints stepped_frames: N\n"
+               "  --ipf-file F   lines \"KEY INSTRUCTIONS_PER_FRAME\" measured by callgrind (tools/bench.sh)\n"
+               "keys:");
+    for (i = 0; i < N_CASES; i++) fprintf(f, " %s", g_cases[i].key);
+    fprintf(f, "\n");
+}
+
 int cmd_bench(int argc, char **argv)
 {
-    const char *json_path = NULL, *md_path = NULL;
-    double seconds = 20.0;
-    int i, n = 0, quick = 0;
-    bench_row_t rows[16];
+    const char *json_path = NULL, *md_path = NULL, *only = NULL, *ipf_path = NULL;
+    double seconds = 20.0, ipf_sheep, ipf_human;
+    int i, n = 0, n_init = 0, quick = 0, rc = 0;
+    static bench_row_t rows[BENCH_MAX_ROWS];
+    static double row_ipf[BENCH_MAX_ROWS];
+    init_row_t inits[4];
     FILE *md;
     for (i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--json") && i + 1 < argc) json_path = argv[++i];
-        else if (!strcmp(argv[i], "--md") && i + 1 < argc) md_path = argv[++i];
-        else if (!strcmp(argv[i], "--seconds") && i + 1 < argc) seconds = atof(argv[++i]);
-        else if (!strcmp(argv[i], "--quick")) quick = 1;
-        else if (!strcmp(argv[i], "--help")) {
-            printf("usage: skeltrack bench [--seconds S] [--quick] [--json OUT.json] [--md OUT.md]\n");
+        const char *a = argv[i];
+        const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+#define NEEDV CLI_NEEDV("bench")
+        if (!strcmp(a, "--json")) { NEEDV; json_path = v; }
+        else if (!strcmp(a, "--md")) { NEEDV; md_path = v; }
+        else if (!strcmp(a, "--seconds")) { NEEDV; seconds = atof(v); }
+        else if (!strcmp(a, "--only")) { NEEDV; only = v; }
+        else if (!strcmp(a, "--ipf-file")) { NEEDV; ipf_path = v; }
+        else if (!strcmp(a, "--quick")) quick = 1;
+        else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
             return 0;
         } else {
-            cli_error("bench: unknown option '%s'", argv[i]);
+            cli_error("bench: unknown option '%s' (try --help)", a);
             return 2;
         }
+#undef NEEDV
     }
     if (!(seconds > 0.5 && seconds < 3600)) {
         cli_error("bench: bad --seconds");
         return 2;
     }
+    if (only) {
+        /* one case for callgrind: nothing else steps the tracker */
+        for (i = 0; i < N_CASES && strcmp(g_cases[i].key, only) != 0; i++) {}
+        if (i == N_CASES) {
+            cli_error("bench: unknown --only '%s' (try --help for the keys)", only);
+            return 2;
+        }
+        if (run_def(&g_cases[i], seconds, &rows[0]) != 0) return 1;
+        printf("stepped_frames: %ld\n", rows[0].frames);
+        return 0;
+    }
     /* warm-up: the first thread of a process touches more stack (libc's own
      * first-use paths); its figures are discarded */
     (void)bench_case("warm-up", "sheep", "walk", 36, 1.0, 9000, 1, &rows[0]);
     /* benchmark seeds 9001.. are used by nothing else */
-    if (bench_case("sheep 36 markers, walk, update on", "sheep", "walk", 36, seconds, 9001, 1, &rows[n]) == 0) n++;
-    if (!quick) {
-        if (bench_case("sheep 36 markers, walk, update off", "sheep", "walk", 36, seconds, 9001, 0, &rows[n]) == 0) n++;
-        if (bench_case("sheep 36 markers, mixed, update on", "sheep", "mixed", 36, seconds, 9002, 1, &rows[n]) == 0) n++;
-        if (bench_case("human 41 markers, walk, update on", "human", "walk", 41, seconds, 9003, 1, &rows[n]) == 0) n++;
-        if (bench_case("human 41 markers, walk, update off", "human", "walk", 41, seconds, 9003, 0, &rows[n]) == 0) n++;
-        if (bench_case("sheep 12 markers, walk", "sheep", "walk", 12, seconds, 9004, 1, &rows[n]) == 0) n++;
-        if (bench_case("sheep 24 markers, walk", "sheep", "walk", 24, seconds, 9004, 1, &rows[n]) == 0) n++;
-        if (bench_case("sheep 48 markers, walk", "sheep", "walk", 48, seconds, 9004, 1, &rows[n]) == 0) n++;
-        if (bench_case("sheep 64 markers, walk", "sheep", "walk", 64, seconds, 9004, 1, &rows[n]) == 0) n++;
+    for (i = 0; i < N_CASES && n < BENCH_MAX_ROWS; i++) {
+        if (quick && i > 0) break;
+        if (run_def(&g_cases[i], seconds, &rows[n]) == 0) {
+            row_ipf[n] = ipf_lookup(ipf_path, g_cases[i].key);
+            n++;
+        }
     }
+    if (!quick) {
+        if (bench_init("sheep", "mixed", 10.0, 9002, SK_INIT_KMEANS, 10, "kmeans", &inits[n_init]) == 0) n_init++;
+        if (bench_init("human", "walk", 10.0, 9003, SK_INIT_TPOSE, 25, "tpose", &inits[n_init]) == 0) n_init++;
+    }
+    ipf_sheep = ipf_lookup(ipf_path, "sheep");
+    ipf_human = ipf_lookup(ipf_path, "human");
     md = md_path ? fopen(md_path, "w") : stdout;
     if (!md) {
-        cli_error("bench: %s: cannot write", md_path);
+        cli_error("%s: cannot open for writing", md_path);
         return 1;
     }
-    fprintf(md, "sizeof(sk_tracker_t) = %lu bytes (%.1f KiB); SK_MAX_MARKERS %u, SK_MAX_OBS %u, SK_MAX_SEGMENTS %u\n\n",
+    fprintf(md, "sizeof(sk_tracker_t) = %lu bytes (%.1f KiB); SK_MAX_MARKERS %u, SK_MAX_OBS %u, SK_MAX_SEGMENTS %u. "
+                "Stack high-water: the deepest use of a painted thread stack over the whole run (tracker in `.bss`, not on the stack).\n\n",
             (unsigned long)sizeof(sk_tracker_t), sizeof(sk_tracker_t) / 1024.0, SK_MAX_MARKERS, SK_MAX_OBS, SK_MAX_SEGMENTS);
+    fprintf(md, "### sk_tracker_step\n\n");
     fprintf(md, "| case | frames | frames/s (median) | p50 us | p99 us | max us | labeling acc. | lambda_50 mean (m^2) | mean joint accel (m/s^2) | stack high-water (B) |\n");
     fprintf(md, "|---|---|---|---|---|---|---|---|---|---|\n");
-    for (i = 0; i < n; i++) print_row(md, &rows[i]);
-    if (md != stdout) fclose(md);
+    for (i = 0; i < n; i++) {
+        if (!strcmp(rows[i].sweep, "main")) print_row(md, &rows[i]);
+    }
+    fprintf(md, "\nInstructions per `sk_tracker_step` (callgrind, stable across machine load): ");
+    if (ipf_sheep > 0) fprintf(md, "sheep 36 markers %.0f", ipf_sheep);
+    else fprintf(md, "sheep: not measured (valgrind missing)");
+    if (ipf_human > 0) fprintf(md, "; human 41 markers %.0f", ipf_human);
+    else fprintf(md, "; human: not measured");
+    fprintf(md, ".\n\n### Cost against markers and segments\n\n");
+    fprintf(md, "| case | markers | segments (DOF) | frames | instructions/frame (callgrind) | frames/s (median) | p50 us | p90 us | p99 us | labeling acc. |\n");
+    fprintf(md, "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (i = 0; i < n; i++) {
+        const bench_row_t *r = &rows[i];
+        char ipf[32];
+        if (!strcmp(r->sweep, "main")) continue;
+        if (row_ipf[i] > 0) snprintf(ipf, sizeof ipf, "%.0f", row_ipf[i]);
+        else snprintf(ipf, sizeof ipf, "-");
+        fprintf(md, "| %s | %d | %d (%d) | %ld | %s | %.0f | %.1f | %.1f | %.1f | %.5f |\n", r->name, r->markers, r->segments,
+                3 + 3 * r->segments, r->frames, ipf, r->fps_median, r->p50_us, r->p90_us, r->p99_us, r->accuracy);
+    }
+    fprintf(md, "\n### Starts (initialization alone: a fresh tracker and one step per tried frame)\n\n");
+    fprintf(md, "| method | recording | frames tried | accepted | median ms | p90 ms | max ms |\n|---|---|---|---|---|---|---|\n");
+    for (i = 0; i < n_init; i++) {
+        const init_row_t *r = &inits[i];
+        fprintf(md, "| %s | %s, 10 s, every %s frame | %ld | %ld | %.3f | %.3f | %.3f |\n", r->method,
+                !strcmp(r->model, "sheep") ? "sheep mixed seed 9002" : "human walk seed 9003",
+                !strcmp(r->model, "sheep") ? "10th" : "25th", r->tried, r->accepted, r->median_ms, r->p90_ms, r->max_ms);
+    }
+    /* BENCH-POSEDB: the pose-database start (paper: 388.6 +- 206.4 s with
+     * 170k poses) is being built elsewhere; when sk_init_posedb lands, time
+     * it here at 10k / 34k / 170k poses like the two rows above. */
+    fprintf(md, "| posedb | - | - | - | not built yet | | |\n");
+    if (md != stdout && fclose(md) != 0) {
+        cli_error("%s: write failed", md_path);
+        rc = 1;
+    }
     if (json_path) {
         FILE *f = fopen(json_path, "w");
         json_t j;
         if (!f) {
-            cli_error("bench: %s: cannot write", json_path);
+            cli_error("%s: cannot open for writing", json_path);
             return 1;
         }
         json_init(&j, f);
         json_obj_begin(&j, NULL);
         json_int(&j, "sizeof_tracker_bytes", (long)sizeof(sk_tracker_t));
+        json_obj_begin(&j, "capacities");
+        json_int(&j, "SK_MAX_MARKERS", SK_MAX_MARKERS);
+        json_int(&j, "SK_MAX_OBS", SK_MAX_OBS);
+        json_int(&j, "SK_MAX_SEGMENTS", SK_MAX_SEGMENTS);
+        json_obj_end(&j);
+        {
+            long hw = 0;
+            for (i = 0; i < n; i++) hw = rows[i].stack_bytes > hw ? rows[i].stack_bytes : hw;
+            json_int(&j, "stack_high_water_bytes", hw);
+        }
+        json_obj_begin(&j, "instructions_per_frame");
+        if (ipf_sheep > 0) json_num(&j, "sheep_36", ipf_sheep); else json_null(&j, "sheep_36");
+        if (ipf_human > 0) json_num(&j, "human_41", ipf_human); else json_null(&j, "human_41");
+        json_str(&j, "tool", "valgrind --tool=callgrind --toggle-collect=sk_tracker_step");
+        json_obj_end(&j);
         json_arr_begin(&j, "cases");
-        for (i = 0; i < n; i++) json_row(&j, &rows[i]);
+        for (i = 0; i < n; i++) json_row(&j, &rows[i], row_ipf[i]);
+        json_arr_end(&j);
+        json_arr_begin(&j, "init");
+        for (i = 0; i < n_init; i++) {
+            json_obj_begin(&j, NULL);
+            json_str(&j, "method", inits[i].method);
+            json_str(&j, "model", inits[i].model);
+            json_int(&j, "frames_tried", inits[i].tried);
+            json_int(&j, "accepted", inits[i].accepted);
+            json_num(&j, "median_ms", inits[i].median_ms);
+            json_num(&j, "p90_ms", inits[i].p90_ms);
+            json_num(&j, "max_ms", inits[i].max_ms);
+            json_obj_end(&j);
+        }
+        json_obj_begin(&j, NULL);
+        json_str(&j, "method", "posedb");
+        json_str(&j, "status", "not built yet");
+        json_obj_end(&j);
         json_arr_end(&j);
         json_obj_end(&j);
-        json_finish(&j);
-        fclose(f);
+        if (json_finish(&j) != 0 || fclose(f) != 0) {
+            cli_error("%s: write failed", json_path);
+            rc = 1;
+        }
     }
-    return n > 0 ? 0 : 1;
+    return rc != 0 ? rc : (n > 0 ? 0 : 1);
 }

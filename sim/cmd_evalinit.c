@@ -22,6 +22,7 @@
 #include "jointcsv.h"
 #include "json.h"
 #include "modelfile.h"
+#include "posedb_build.h"
 #include "rec.h"
 #include "skeltrack/sk_tracker.h"
 
@@ -30,13 +31,16 @@ static sk_result_t g_res;
 
 #define EI_NT 4
 static const double ei_thr[EI_NT] = {0.03, 0.05, 0.07, 0.10};
+/* the pose-database start is scored as the paper's Table I: 5/7/10/15 cm */
+static const double ei_thr_posedb[EI_NT] = {0.05, 0.07, 0.10, 0.15};
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: skeltrack eval-init --model M --method kmeans|tpose --in REC --truth TRUTH.csv\n"
+            "usage: skeltrack eval-init --model M --method kmeans|tpose|posedb [--posedb DB] [--window N] --in REC --truth TRUTH.csv\n"
             "                           [--every N] [--max-frames N] [--seed N] [--report REPORT.json] [--quiet]\n"
             "                           [--per-frame]   (a line per evaluated frame, hoof errors)\n"
+            "                           [--up auto|x|y|z|-x|-y|-z]   (up axis of the recording; auto detects it)\n"
             "Runs the initialization alone on every N-th frame (fresh tracker, shuffled points) and\n"
             "prints the Table II row: frames whose initial skeleton is within 3/5/7/10 cm of the truth\n"
             "(mean of the four hoof joints for the sheep, of all joints otherwise); failed = declined.\n");
@@ -63,6 +67,7 @@ int cmd_evalinit(int argc, char **argv)
     long within[EI_NT] = {0, 0, 0, 0};
     uint64_t seed = 1, rng;
     int quiet = 0, per_frame = 0, i, p, rc = 1, feet = 0, n_use = 0;
+    int up_axis = -1, up_sign = 1;
     int col[SK_MAX_JOINTS], use[SK_MAX_JOINTS];
     rec_t rec;
     jcsv_t truth;
@@ -73,6 +78,13 @@ int cmd_evalinit(int argc, char **argv)
     double *times = NULL, *errs = NULL;
     double esum = 0.0;
     long en = 0;
+    const char *posedb_path = NULL;
+    const double *thr = ei_thr;
+    uint8_t *pdb_buf = NULL;
+    size_t pdb_len = 0;
+    sk_posedb_stats_t pdb_sum;
+    long pdb_window = 0;
+    double pdb_pre_ms = 0.0;
 
     memset(&rec, 0, sizeof rec);
     memset(&truth, 0, sizeof truth);
@@ -87,11 +99,25 @@ int cmd_evalinit(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         else if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
         else if (!strcmp(a, "--per-frame")) { per_frame = 1; continue; }
+        else if (!strcmp(a, "--up")) {
+            const char *u = v;
+            up_sign = 1;
+            if (!strcmp(u, "auto")) up_axis = -1;
+            else {
+                if (u[0] == '-' || u[0] == '+') { up_sign = u[0] == '-' ? -1 : 1; u++; }
+                if (u[0] < 'x' || u[0] > 'z' || u[1] != '\0') { cli_error("eval-init: bad --up '%s'", v); return 2; }
+                up_axis = u[0] - 'x';
+            }
+        }
         else if (!strcmp(a, "--model")) model_name = v;
         else if (!strcmp(a, "--method")) method = v;
         else if (!strcmp(a, "--in")) in = v;
         else if (!strcmp(a, "--truth")) truth_path = v;
         else if (!strcmp(a, "--report")) report = v;
+        else if (!strcmp(a, "--posedb")) posedb_path = v;
+        else if (!strcmp(a, "--window")) {
+            if (sim_parse_long(v, 1, SK_INIT_WINDOW, &pdb_window) != 0) { cli_error("eval-init: bad --window '%s' (1..%u)", v, SK_INIT_WINDOW); return 2; }
+        }
         else if (!strcmp(a, "--every")) {
             if (sim_parse_long(v, 1, 1000000000L, &every) != 0) { cli_error("eval-init: bad --every '%s' (a whole number >= 1)", v); return 2; }
         } else if (!strcmp(a, "--max-frames")) {
@@ -116,8 +142,9 @@ int cmd_evalinit(int argc, char **argv)
     if (!strcmp(method, "kmeans")) prm.init_method = SK_INIT_KMEANS;
     else if (!strcmp(method, "tpose")) prm.init_method = SK_INIT_TPOSE;
     else if (!strcmp(method, "posedb")) {
-        cli_error("eval-init: --method posedb: this start is not built yet (use kmeans or tpose)");
-        return 2;
+        prm.init_method = SK_INIT_POSEDB;
+        thr = ei_thr_posedb;
+        if (pdb_window > 0) prm.init_window = (uint32_t)pdb_window;
     } else {
         cli_error("eval-init: unknown --method '%s' (kmeans, tpose)", method);
         return 2;
@@ -126,12 +153,29 @@ int cmd_evalinit(int argc, char **argv)
         cli_error("%s: %s", model_name, sim_reason(model_name, err, "cannot load the model"));
         return 1;
     }
+    memset(&pdb_sum, 0, sizeof pdb_sum);
+    if (prm.init_method == SK_INIT_POSEDB) {
+        char dflt[1024];
+        if (!posedb_path) {
+            posedb_default_path(model.name, dflt, sizeof dflt);
+            posedb_path = dflt;
+        }
+        if (posedb_load_file(posedb_path, &pdb_buf, &pdb_len, err, sizeof err) != 0) {
+            cli_error("%s (make posedb builds the default databases)", err);
+            return 1;
+        }
+        if (sk_tracker_init(&g_t, &prm, &model) != SK_OK || sk_tracker_set_posedb(&g_t, pdb_buf, pdb_len) != SK_OK) {
+            cli_error("%s: not a valid pose database for model %s", posedb_path, model.name);
+            free(pdb_buf);
+            return 1;
+        }
+    }
     if (rec_read_any(in, &rec, err, sizeof err) != 0) {
         cli_error("%s: %s", in, sim_reason(in, err, "cannot read"));
         return 1;
     }
     {
-        int sign = 1, up = rec_detect_up(&rec, &sign);
+        int sign = up_sign, up = up_axis >= 0 ? up_axis : rec_detect_up(&rec, &sign);
         if (up < 0) { up = 2; sign = 1; }
         rec_make_z_up(&rec, up, sign);
     }
@@ -143,6 +187,7 @@ int cmd_evalinit(int argc, char **argv)
         col[p] = jcsv_find(&truth, model.joint[p].name);
         if (col[p] >= 0 && is_hoof(model.joint[p].name)) feet++;
     }
+    if (prm.init_method == SK_INIT_POSEDB) feet = 0; /* Table I: mean over all joints, any model */
     for (p = 0; p < (int)model.n_joints; p++) {
         use[p] = col[p] >= 0 && (feet == 4 ? is_hoof(model.joint[p].name) : 1);
         n_use += use[p];
@@ -170,6 +215,34 @@ int cmd_evalinit(int argc, char **argv)
             cli_error("the model does not validate");
             goto done;
         }
+        if (pdb_buf && sk_tracker_set_posedb(&g_t, pdb_buf, pdb_len) != SK_OK) {
+            cli_error("the pose database does not validate");
+            goto done;
+        }
+        pdb_pre_ms = 0.0;
+        if (pdb_buf && prm.init_window > 1U) {
+            /* the start tracks its candidates over init_window frames: feed the
+             * frames before f so that it decides on frame f (scored there) */
+            long g;
+            double tp;
+            if (f < (long)prm.init_window - 1) continue;
+            tp = now_us();
+            for (g = f - (long)prm.init_window + 1; g < f; g++) {
+                sk_frame_t fg;
+                int m = 0;
+                for (p = 0; p < rec.n_points; p++) {
+                    if (rec.points[p].kind == REC_MODEL || !rec_present(&rec, g, p)) continue;
+                    order[m++] = p;
+                }
+                sim_shuffle(order, m, &rng);
+                for (i = 0; i < m; i++) memcpy(&xyz[3 * i], rec_at_c(&rec, g, order[i]), 3 * sizeof(float));
+                fg.t_us = (int64_t)llround((double)g * 1e6 / (rec.rate_hz > 0.0 ? rec.rate_hz : 100.0));
+                fg.n_obs = (uint32_t)m;
+                fg.xyz = xyz;
+                (void)sk_tracker_step(&g_t, &fg, &g_res);
+            }
+            pdb_pre_ms = (now_us() - tp) * 1e-3;
+        }
         for (p = 0; p < rec.n_points; p++) {
             if (rec.points[p].kind == REC_MODEL || !rec_present(&rec, f, p)) continue;
             order[n++] = p;
@@ -183,6 +256,15 @@ int cmd_evalinit(int argc, char **argv)
         (void)sk_tracker_step(&g_t, &fr, &g_res);
         t1 = now_us();
         times[n_eval] = (t1 - t0) * 1e-3;
+        if (pdb_buf) {
+            times[n_eval] += pdb_pre_ms; /* the whole start: every frame of its window */
+            pdb_sum.placements += g_t.pdb.stats.placements;
+            pdb_sum.pruned_height += g_t.pdb.stats.pruned_height;
+            pdb_sum.pruned_bound += g_t.pdb.stats.pruned_bound;
+            pdb_sum.pruned_occupied += g_t.pdb.stats.pruned_occupied;
+            pdb_sum.scored += g_t.pdb.stats.scored;
+            pdb_sum.refined += g_t.pdb.stats.refined;
+        }
         if ((g_res.flags & SK_RF_INIT) && g_res.pose_valid) {
             double d = 0.0;
             int nd = 0;
@@ -199,7 +281,7 @@ int cmd_evalinit(int argc, char **argv)
             }
             if (nd > 0) {
                 d /= nd;
-                for (i = 0; i < EI_NT; i++) within[i] += d < ei_thr[i];
+                for (i = 0; i < EI_NT; i++) within[i] += d < thr[i];
                 errs[en++] = d;
                 if (per_frame) printf("frame %ld n %d err %.4f h %.3f rms %.4f\n", f, n, d, g_t.model.height_m, g_t.iw.best_rms_m);
                 esum += d;
@@ -221,12 +303,21 @@ int cmd_evalinit(int argc, char **argv)
         for (f = 0; f < n_eval; f++) mx = times[f] > mx ? times[f] : mx;
         if (!quiet) {
             printf("method: %s\nmeasure: %s\nframes_evaluated: %ld\n", method, feet == 4 ? "feet" : "all_joints", n_eval);
-            printf("%-10s %8s %8s %8s %8s %8s\n", "", "frames", "3cm", "5cm", "7cm", "10cm");
+            printf("%-10s %8s %6.0fcm %6.0fcm %6.0fcm %6.0fcm\n", "", "frames", thr[0] * 100.0, thr[1] * 100.0,
+                   thr[2] * 100.0, thr[3] * 100.0);
             printf("%-10s %8ld %8ld %8ld %8ld %8ld\n", "count", n_eval, within[0], within[1], within[2], within[3]);
             printf("%-10s %7.2f%% %7.2f%% %7.2f%% %7.2f%% %7.2f%%\n", "percent", 100.0, 100.0 * within[0] / n_eval,
                    100.0 * within[1] / n_eval, 100.0 * within[2] / n_eval, 100.0 * within[3] / n_eval);
             printf("failed: %ld\n", n_failed);
             if (en > 0) printf("error_mean_m: %.5f\nerror_p95_m: %.5f\n", esum / en, eval_percentile(errs, en, 95.0));
+            if (pdb_buf) {
+                printf("posedb_window: %u\n", prm.init_window);
+                printf("posedb_poses: %u\nposedb_per_start: placements %.0f, pruned_height %.0f, pruned_bound %.0f, "
+                       "pruned_occupied %.0f, scored %.0f, refined %.0f\n", g_t.pdb.db.n_poses,
+                       (double)pdb_sum.placements / n_eval, (double)pdb_sum.pruned_height / n_eval,
+                       (double)pdb_sum.pruned_bound / n_eval, (double)pdb_sum.pruned_occupied / n_eval,
+                       (double)pdb_sum.scored / n_eval, (double)pdb_sum.refined / n_eval);
+            }
             printf("time_ms_median: %.3f\ntime_ms_max: %.3f\n", med, mx);
         }
         if (report) {
@@ -244,7 +335,7 @@ int cmd_evalinit(int argc, char **argv)
             json_int(&j, "every", every);
             json_str(&j, "measure", feet == 4 ? "feet" : "all_joints");
             json_arr_begin(&j, "thresholds_m");
-            for (i = 0; i < EI_NT; i++) json_num(&j, NULL, ei_thr[i]);
+            for (i = 0; i < EI_NT; i++) json_num(&j, NULL, thr[i]);
             json_arr_end(&j);
             json_arr_begin(&j, "within");
             for (i = 0; i < EI_NT; i++) json_num(&j, NULL, (double)within[i] / (double)n_eval);
@@ -274,6 +365,7 @@ done:
     free(order);
     free(times);
     free(errs);
+    free(pdb_buf);
     jcsv_free(&truth);
     rec_free(&rec);
     return rc;

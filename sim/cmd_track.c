@@ -16,10 +16,14 @@ static void usage(FILE *f)
             "usage: skeltrack track --model M --init tpose|kmeans|posedb|oracle [--posedb DB] [--no-update]\n"
             "                       --in REC.(c3d|trc) [--in-extra CLUTTER.trc] [--out LABELED.(c3d|trc)]\n"
             "                       [--bvh SKEL.bvh] [--joints JOINTS.csv] [--truth TRUTH.csv]\n"
-            "                       [--report REPORT.json] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
+            "                       [--report REPORT.json] [--frame-log FRAMES.csv] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
             "                       [--height M] [--max-frames N] [--quiet]\n"
             "The input's labels never reach the tracker: each frame is shuffled (--seed). When the\n"
-            "labels are meaningful the result is scored against them; --truth adds joint errors.\n");
+            "labels are meaningful the result is scored against them; --truth adds joint errors.\n"
+            "--frame-log writes one CSV row a frame: status, flags, point counts, f(C_t) and lambda_50.\n"
+            "--init posedb reads --posedb DB (default: posedb/<model>.skdb next to this program, else\n"
+            "build/posedb/<model>.skdb; `make posedb` builds them; docs/posedb.md); --window N tracks\n"
+            "its candidates over N frames and keeps the lowest lambda (paper IV-A; default 1).\n");
 }
 
 static int parse_up(const char *s, int *axis, int *sign)
@@ -55,7 +59,16 @@ int cmd_track(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         else if (!strcmp(a, "--model")) { NEEDV; model_name = v; }
         else if (!strcmp(a, "--init")) { NEEDV; o.init = v; }
-        else if (!strcmp(a, "--posedb")) { NEEDV; }
+        else if (!strcmp(a, "--posedb")) { NEEDV; o.posedb = v; }
+        else if (!strcmp(a, "--window")) {
+            long wv;
+            NEEDV;
+            if (sim_parse_long(v, 1, SK_INIT_WINDOW, &wv) != 0) {
+                cli_error("track: bad --window '%s' (1..%u frames)", v, SK_INIT_WINDOW);
+                return 2;
+            }
+            o.posedb_window = (int)wv;
+        }
         else if (!strcmp(a, "--no-update")) { o.update = 0; }
         else if (!strcmp(a, "--in")) { NEEDV; o.in = v; }
         else if (!strcmp(a, "--in-extra")) { NEEDV; o.in_extra = v; }
@@ -64,6 +77,7 @@ int cmd_track(int argc, char **argv)
         else if (!strcmp(a, "--joints")) { NEEDV; o.joints = v; }
         else if (!strcmp(a, "--truth")) { NEEDV; o.truth = v; }
         else if (!strcmp(a, "--report")) { NEEDV; o.report = v; }
+        else if (!strcmp(a, "--frame-log")) { NEEDV; o.frame_log = v; }
         else if (!strcmp(a, "--seed")) {
             unsigned long long sv;
             NEEDV;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "posedb_build.h"
 
 typedef struct {
     const char *name;
@@ -20,6 +21,9 @@ static const cmd_t cmds[] = {
     {"synth", cmd_synth, "--model M ...        synthetic recording with ground truth"},
     {"track", cmd_track, "--model M --in REC  label and solve a recording online"},
     {"eval-init", cmd_evalinit, "--model M --method kmeans|tpose --in REC --truth T.csv  initialization alone, Table II"},
+    {"plot", cmd_plot, "KIND ... -o OUT.svg   figures: velocity, lambda, init, frame, bench"},
+    {"view", cmd_view, "REC LABELED JOINTS -o view.html  a tracked recording as one HTML page"},
+    {"posedb", cmd_posedb, "build|info ...       pose databases for --init posedb (docs/posedb.md)"},
     {"bench", cmd_bench, "[--quick]            measure the tracker on this machine"},
     {"serve", cmd_serve, "--listen A --publish B --model M  the host port: frames in, results out (UDP/file)"},
     {"replay", cmd_replay, "REC --to 127.0.0.1:PORT  send a recording as camera frames (UDP/file)"},

@@ -20,6 +20,7 @@
 #include "errfmt.h"
 #include "json.h"
 #include "jointcsv.h"
+#include "posedb_build.h"
 #include "skeltrack/sk_solve.h"
 
 static sk_tracker_t g_tracker; /* large: static, as on a board */
@@ -128,6 +129,48 @@ static int is_hoof(const char *name)
     return n > 5 && strcmp(name + n - 5, "_hoof") == 0;
 }
 
+/* One row of the per-frame log (--frame-log). */
+typedef struct {
+    uint32_t flags;
+    int status;
+    uint16_t n_obs, n_labeled, n_ghosts, n_markers;
+    unsigned char pose_valid;
+    float cost, lambda50;
+} frame_log_t;
+
+/* --frame-log: frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,
+ * n_markers,cost_m2,lambda50_m2 (cost and lambda empty without a pose). No
+ * timing column, so the file is the same on every run. */
+static int write_frame_log(const char *path, const frame_log_t *fl, long nf, double rate_hz, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "w");
+    long i;
+    if (!f) {
+        sim_err(err, errlen, "%s: cannot open for writing", path);
+        return -1;
+    }
+    fputs("frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,n_markers,cost_m2,lambda50_m2\n", f);
+    for (i = 0; i < nf; i++) {
+        const frame_log_t *r = &fl[i];
+        fprintf(f, "%ld,%.6f,%d,%u,%d,%u,%u,%u,%u,", i, (double)i / rate_hz, r->status, (unsigned)r->flags, r->pose_valid,
+                (unsigned)r->n_obs, (unsigned)r->n_labeled, (unsigned)r->n_ghosts, (unsigned)r->n_markers);
+        if (r->pose_valid) {
+            fprintf(f, "%.6g,%.6g\n", (double)r->cost, (double)r->lambda50);
+        } else {
+            fputs(",\n", f);
+        }
+    }
+    {
+        int bad = ferror(f) != 0;
+        if (fclose(f) != 0) bad = 1;
+        if (bad) {
+            sim_err(err, errlen, "%s: write failed", path);
+            return -1;
+        }
+    }
+    return 0;
+}
+
 static int write_report(const char *path, const track_opts_t *o, const track_summary_t *s, const sk_model_t *m)
 {
     FILE *f = fopen(path, "w");
@@ -223,6 +266,9 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     sk_pose_t *poses = NULL;
     unsigned char *pose_ok = NULL;
     float *joints = NULL;
+    frame_log_t *flog = NULL;
+    uint8_t *pdb_buf = NULL; /* the pose database, alive while the tracker runs */
+    size_t pdb_len = 0;
     rec_t lab;
     long f, nf;
     int n_true = 0, p, cap;
@@ -282,7 +328,9 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     poses = malloc(sizeof(sk_pose_t) * (size_t)(nf + 1));
     pose_ok = calloc((size_t)(nf + 1), 1);
     joints = malloc(sizeof(float) * 3 * SK_MAX_JOINTS * (size_t)(nf + 1));
+    if (o->frame_log) flog = calloc((size_t)(nf + 1), sizeof *flog);
     if (!true_idx || !order || !xyz || !res || !step_us || !jerr || !poses || !pose_ok || !joints) goto oom;
+    if (o->frame_log && !flog) goto oom;
     if (eval_label_init(&s->lab, n_true, SK_MAX_MARKERS, nf) != 0) goto oom;
     if (rec_alloc(&lab, SK_MAX_MARKERS + SK_MAX_OBS, nf) != 0) goto oom;
     lab.rate_hz = rec.rate_hz;
@@ -305,9 +353,10 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
     else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;
     else if (strcmp(o->init, "posedb") == 0) {
-        snprintf(err, errlen, "--init %s: this start is not built yet (use tpose or oracle)", o->init);
-        goto done;
-    } else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;
+        prm.init_method = SK_INIT_POSEDB;
+        if (o->posedb_window > 0) prm.init_window = (uint32_t)o->posedb_window;
+    }
+    else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;
     else {
         snprintf(err, errlen, "unknown --init '%s' (tpose, kmeans, posedb or oracle)", o->init);
         goto done;
@@ -319,6 +368,25 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     if (sk_tracker_init(t, &prm, model) != SK_OK) {
         snprintf(err, errlen, "the model does not validate");
         goto done;
+    }
+    if (prm.init_method == SK_INIT_POSEDB) {
+        char dflt[1024];
+        const char *path = o->posedb;
+        sk_status_t pst;
+        if (!path) {
+            posedb_default_path(model->name, dflt, sizeof dflt);
+            path = dflt;
+        }
+        if (posedb_load_file(path, &pdb_buf, &pdb_len, e2, sizeof e2) != 0) {
+            snprintf(err, errlen, "%s (make posedb builds the default databases)", e2);
+            goto done;
+        }
+        pst = sk_tracker_set_posedb(t, pdb_buf, pdb_len);
+        if (pst != SK_OK) {
+            snprintf(err, errlen, "%s: %s", path,
+                     pst == SK_E_DIM ? "the pose database is for another model" : "not a valid pose database");
+            goto done;
+        }
     }
     if (prm.init_method == SK_INIT_EXTERNAL) {
         sk_pose_t pose;
@@ -390,6 +458,17 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
             }
         }
         pose_ok[f] = res->pose_valid ? 1 : 0;
+        if (flog) {
+            flog[f].flags = res->flags;
+            flog[f].status = (int)st;
+            flog[f].n_obs = (uint16_t)res->n_obs;
+            flog[f].n_labeled = (uint16_t)res->n_labeled;
+            flog[f].n_ghosts = (uint16_t)res->n_ghosts;
+            flog[f].n_markers = (uint16_t)res->n_markers;
+            flog[f].pose_valid = pose_ok[f];
+            flog[f].cost = res->cost;
+            flog[f].lambda50 = res->lambda50;
+        }
         if (res->pose_valid) {
             s->frames_with_pose++;
             poses[f] = res->pose;
@@ -527,6 +606,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         }
         rec_free(&outr);
     }
+    if (flog && write_frame_log(o->frame_log, flog, nf, rec.rate_hz, err, errlen) != 0) goto done;
     if (o->report && write_report(o->report, o, s, &t->model) != 0) {
         snprintf(err, errlen, "%s: cannot write", o->report);
         goto done;
@@ -549,6 +629,8 @@ done:
     free(poses);
     free(pose_ok);
     free(joints);
+    free(flog);
+    free(pdb_buf);
     free(truth_col);
     free(rec_marker_index);
     return rc;

@@ -21,7 +21,10 @@ typedef struct {
     const char *bvh;         /* skeleton BVH (may be NULL) */
     const char *joints;      /* joint CSV (may be NULL) */
     const char *report;      /* REPORT.json (may be NULL) */
+    const char *frame_log;   /* per-frame CSV: counts, f(C_t), lambda_50 (may be NULL) */
     const char *init;        /* tpose | kmeans | posedb | oracle */
+    const char *posedb;      /* pose database for --init posedb (NULL: posedb_default_path) */
+    int posedb_window;       /* --init posedb: frames its candidates are tracked over (0: default) */
     int update;              /* 1: Kalman update step on */
     uint64_t seed;           /* shuffle seed */
     int up;                  /* -1 auto, else axis 0..2 */

@@ -45,6 +45,11 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose);
  * and *pose. SK_E_CANNOT_INIT when the frame does not show a standing quadruped. */
 sk_status_t sk_init_kmeans(sk_tracker_t *t, sk_pose_t *pose);
 
+/* sk_posedb.c: pose-database start (paper IV-A) from t->pdb.db; fills t->model
+ * (scaled) and *pose. SK_E_CANNOT_INIT without a database, with too few
+ * points, or when no database pose fits within init_max_rms_m. */
+sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose);
+
 /* sk_init_fit.c: the closest skin point of segment seg to z, in the
  * segment's frame (the ICP target of the model-fitting starts). */
 sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z);

@@ -47,6 +47,7 @@ static void params_fill(sk_params_t *p)
     p->seg_tau_s = 1.0f;
     p->height_m = 0.0f;
     p->init_max_rms_m = 0.05f;
+    p->init_window = 1U;
     sk_solve_params_default(&p->solve);
 }
 
@@ -70,6 +71,7 @@ static bool params_ok(const sk_params_t *p)
            (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
            (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
            (p->height_m >= 0.0f) && (p->height_m < 10.0f) && (p->init_max_rms_m > 0.0f) &&
+           (p->init_window >= 1U) && (p->init_window <= SK_INIT_WINDOW) &&
            (p->solve.max_iter >= 1U) && (p->solve.max_iter <= SK_SOLVE_MAX_ITER) && (p->solve.w_limit >= 0.0f) &&
            (p->solve.w_prior > 0.0f) && (p->solve.w_prior_free > 0.0f) && (p->solve.w_prior_root > 0.0f);
 }
@@ -138,6 +140,20 @@ sk_status_t sk_tracker_set_pose(sk_tracker_t *t, const sk_pose_t *pose, float he
         t->ext_height_m = height_m;
         t->ext_pose_set = true;
         sk_tracker_reset(t);
+    }
+    return st;
+}
+
+sk_status_t sk_tracker_set_posedb(sk_tracker_t *t, const uint8_t *db, size_t size)
+{
+    sk_status_t st;
+    if (t == NULL) {
+        st = SK_E_ARG;
+    } else if ((db == NULL) && (size == 0U)) {
+        (void)memset(&t->pdb.db, 0, sizeof t->pdb.db);
+        st = SK_OK;
+    } else {
+        st = sk_posedb_open(&t->pdb.db, db, size, t->model_ref);
     }
     return st;
 }
@@ -248,8 +264,10 @@ static sk_status_t run_init(sk_tracker_t *t, sk_pose_t *pose)
     case SK_INIT_KMEANS:
         st = sk_init_kmeans(t, pose);
         break;
+    case SK_INIT_POSEDB:
+        st = sk_init_posedb(t, pose);
+        break;
     default:
-        /* the pose-database start is a separate module */
         st = SK_E_CANNOT_INIT;
         break;
     }

@@ -23,6 +23,7 @@
 #include <stdint.h>
 #include "skeltrack/sk_assign.h"
 #include "skeltrack/sk_config.h"
+#include "skeltrack/sk_posedb.h"
 #include "skeltrack/sk_skeleton.h"
 #include "skeltrack/sk_solve.h"
 #include "skeltrack/sk_status.h"
@@ -108,6 +109,9 @@ typedef struct {
     float seg_tau_s;         /* time constant of the association statistics */
     float height_m;          /* subject height for the standing start; 0 = estimate */
     float init_max_rms_m;    /* standing start declines above this fit RMS */
+    uint32_t init_window;    /* pose-database start: frames its candidates are tracked over
+                                before the lowest lambda wins (paper IV-A), 1..SK_INIT_WINDOW;
+                                1 (default) = decide on the first frame (docs/posedb.md) */
     sk_solve_params_t solve;
 } sk_params_t;
 
@@ -239,6 +243,7 @@ typedef struct {
     sk_target_t tg[SK_MAX_TARGETS];
     sk_solve_work_t sw;
     sk_init_work_t iw;
+    sk_posedb_work_t pdb;        /* pose-database start: the database view and its work area */
 } sk_tracker_t;
 
 /* Defaults (documented in docs/algorithms.md). */
@@ -273,6 +278,19 @@ sk_status_t sk_tracker_step(sk_tracker_t *t, const sk_frame_t *in, sk_result_t *
  * it. Returns SK_OK, SK_E_ARG, SK_E_NONFINITE.
  */
 sk_status_t sk_tracker_set_pose(sk_tracker_t *t, const sk_pose_t *pose, float height_m);
+
+/*
+ * Give the pose-database start (SK_INIT_POSEDB) its database: size bytes at
+ * db in the format of docs/posedb.md, read in place (never copied; the
+ * memory must outlive the tracker or the next call). Call after
+ * sk_tracker_init (which forgets it); db == NULL with size 0 removes it.
+ * Without a database the start declines every frame. Returns SK_OK,
+ * SK_E_ARG (NULL t, NULL db with size > 0), SK_E_FORMAT (malformed,
+ * truncated, bad checksum), SK_E_CAPACITY (more segments than
+ * SK_MAX_SEGMENTS), SK_E_DIM (built for another model); on error the
+ * tracker has no database.
+ */
+sk_status_t sk_tracker_set_posedb(sk_tracker_t *t, const uint8_t *db, size_t size);
 
 /* Force re-initialization on the next frame (markers forgotten). */
 void sk_tracker_reset(sk_tracker_t *t);

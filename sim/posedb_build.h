@@ -1,0 +1,74 @@
+/*
+ * posedb_build.h - making pose databases (docs/posedb.md) on the host:
+ * poses from synthetic motion, from BVH captures retargeted onto the model,
+ * and from joint CSVs (e.g. `skeltrack track --joints` of a recording, the
+ * paper's way), near-duplicates thinned, written in the core's format
+ * (sk_posedb_record_write / sk_posedb_header_write). Also the loader the
+ * CLI uses to hand a database file to the core, and `skeltrack posedb`.
+ *
+ * Host tooling: allocates on the heap.
+ */
+#ifndef SKELTRACK_SIM_POSEDB_BUILD_H
+#define SKELTRACK_SIM_POSEDB_BUILD_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "skeltrack/sk_posedb.h"
+#include "skeltrack/sk_skeleton.h"
+
+#define PDBB_MAX_DROPS 64
+
+typedef struct {
+    sk_model_t model;    /* the (reference) model the database is for */
+    double thin_rad;     /* 0: keep every pose */
+    double thin_h;       /* root-height tolerance of a near-duplicate, model heights */
+    size_t rec_bytes;
+    uint8_t *rec;        /* n * rec_bytes encoded records */
+    float *qf;           /* n * n_segments * 4 decoded quaternions, for thinning */
+    float *hf;           /* n root heights / model height */
+    long n, cap;
+    long offered, thinned, rejected;
+} pdbb_t;
+
+/* Time ranges [a, b) in seconds of a source that are left out. */
+typedef struct {
+    int n;
+    double a[PDBB_MAX_DROPS], b[PDBB_MAX_DROPS];
+} pdbb_drop_t;
+
+/* 0, or -1 with a reason. thin_deg >= 0. */
+int pdbb_init(pdbb_t *b, const sk_model_t *model, double thin_deg, char *err, size_t errlen);
+void pdbb_free(pdbb_t *b);
+
+/* One pose of the model scaled to some height (floor at z = 0).
+ * Returns 1 kept, 0 thinned or unusable, -1 out of memory. */
+int pdbb_add(pdbb_t *b, const sk_model_t *scaled, const sk_pose_t *pose);
+
+/* Synthetic motion (skeltrack synth): model_arg as given to --model. */
+int pdbb_add_synth(pdbb_t *b, const char *model_arg, const char *motion, uint64_t seed, double seconds,
+                   double rate_hz, const pdbb_drop_t *drop, char *err, size_t errlen);
+/* A BVH capture retargeted onto the (biped) model (synth --motion-bvh), whole file. */
+int pdbb_add_bvh(pdbb_t *b, const char *model_arg, const char *path, double rate_hz, const pdbb_drop_t *drop,
+                 char *err, size_t errlen);
+/* A joint CSV: the model fitted to every row (rows with too few joints skipped). */
+int pdbb_add_joints(pdbb_t *b, const char *path, const pdbb_drop_t *drop, char *err, size_t errlen);
+
+/* Every pose of another database of the same model (merging). */
+int pdbb_add_db(pdbb_t *b, const char *path, char *err, size_t errlen);
+
+/* Write the database. 0 / -1. */
+int pdbb_write(const pdbb_t *b, const char *path, char *err, size_t errlen);
+
+/* Read a whole file into a malloc'd buffer (*buf, *n). 0 / -1. */
+int posedb_load_file(const char *path, uint8_t **buf, size_t *n, char *err, size_t errlen);
+
+/* The default database of a model name: $SKELTRACK_POSEDB_DIR/<name>.skdb,
+ * else <directory of this executable>/posedb/<name>.skdb when it exists,
+ * else build/posedb/<name>.skdb. */
+void posedb_default_path(const char *model_name, char *buf, size_t n);
+
+/* `skeltrack posedb build|info` (registered in main.c). */
+int cmd_posedb(int argc, char **argv);
+
+#endif

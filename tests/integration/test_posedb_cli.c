@@ -1,0 +1,267 @@
+/*
+ * test_posedb_cli.c - the pose database from the outside: `posedb build`
+ * from synthetic motion, `posedb info` (and its refusals: another model, a
+ * truncated or corrupted file), a short `track --init posedb` and
+ * `eval-init --method posedb` (Table I measure) on a synthetic recording
+ * whose seed is not in the database, and the one-line errors.
+ *
+ * The binary is $BUILD/skeltrack (BUILD defaults to "build"). Thresholds:
+ * the database is small (two motions, one seed, 8 s) so the walk test
+ * recording is near its poses: labeling >= 0.97, joint error after the first
+ * second <= 6 cm, >= 80 % of the eval-init starts within 10 cm (measured:
+ * 1.00, 2.5 cm, 100 %).
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cmocka.h>
+
+#include "test_data.h"
+
+#define OUT_MAX (1 << 20)
+
+static char bin[512];
+static char out_buf[OUT_MAX];
+static char err_buf[OUT_MAX];
+static char db_path[700];
+static char rec_path[700];
+static char truth_path[700];
+
+static void read_all(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    buf[0] = 0;
+    if (f == NULL) {
+        return;
+    }
+    n = fread(buf, 1, cap - 1, f);
+    buf[n] = 0;
+    fclose(f);
+}
+
+static int run(const char *args)
+{
+    char cmd[4096];
+    char o[600], e[600];
+    int rc;
+    snprintf(o, sizeof o, "%s/out.txt", td_tmpdir());
+    snprintf(e, sizeof e, "%s/err.txt", td_tmpdir());
+    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s'", bin, args, o, e);
+    rc = system(cmd);
+    read_all(o, out_buf, sizeof out_buf);
+    read_all(e, err_buf, sizeof err_buf);
+    if (rc == -1 || !WIFEXITED(rc)) {
+        return -1;
+    }
+    return WEXITSTATUS(rc);
+}
+
+static int count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s != 0; s++) {
+        n += *s == '\n';
+    }
+    return n;
+}
+
+static double field(const char *key)
+{
+    char pat[80];
+    const char *p;
+    snprintf(pat, sizeof pat, "\n%s: ", key);
+    if (strncmp(out_buf, pat + 1, strlen(pat + 1)) == 0) {
+        p = out_buf + strlen(pat + 1);
+    } else {
+        p = strstr(out_buf, pat);
+        if (p == NULL) {
+            print_error("no '%s:' line in:\n%s\n", key, out_buf);
+            fail();
+        }
+        p += strlen(pat);
+    }
+    return strtod(p, NULL);
+}
+
+static int setup(void **state)
+{
+    const char *b = getenv("BUILD");
+    struct stat st;
+    char args[3000];
+    (void)state;
+    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
+    if (stat(bin, &st) != 0) {
+        fprintf(stderr, "test_posedb_cli: %s does not exist; run `make` first\n", bin);
+        return -1;
+    }
+    snprintf(db_path, sizeof db_path, "%s/h.skdb", td_tmpdir());
+    snprintf(rec_path, sizeof rec_path, "%s/walk.c3d", td_tmpdir());
+    snprintf(truth_path, sizeof truth_path, "%s/walk.csv", td_tmpdir());
+    snprintf(args, sizeof args, "posedb build --model human --from-synth walk,stand --seeds 601 --seconds 8 --out '%s' --quiet",
+             db_path);
+    if (run(args) != 0) {
+        fprintf(stderr, "test_posedb_cli: posedb build failed: %s\n", err_buf);
+        return -1;
+    }
+    snprintf(args, sizeof args, "synth --model human --motion walk --seconds 3 --seed 733 --out '%s' --truth '%s'",
+             rec_path, truth_path);
+    if (run(args) != 0) {
+        fprintf(stderr, "test_posedb_cli: synth failed: %s\n", err_buf);
+        return -1;
+    }
+    return 0;
+}
+
+static void test_build_and_info(void **state)
+{
+    char args[2000];
+    double poses;
+    (void)state;
+    snprintf(args, sizeof args, "posedb build --model human --from-synth walk --seeds 601 --seconds 4 --thin 0 --out '%s/all.skdb'",
+             td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("poses"), 400); /* 4 s at 100 Hz, nothing thinned */
+    assert_int_equal((int)field("thinned"), 0);
+    snprintf(args, sizeof args, "posedb build --model human --from-synth walk --seeds 601 --seconds 4 --thin 5 --out '%s/thin.skdb'",
+             td_tmpdir());
+    assert_int_equal(run(args), 0);
+    poses = field("poses");
+    assert_true(poses > 10.0 && poses < 200.0); /* a walk repeats: most frames are near-duplicates */
+    assert_int_equal((int)(field("poses") + field("thinned")), 400);
+
+    snprintf(args, sizeof args, "posedb info '%s' --model human", db_path);
+    assert_int_equal(run(args), 0);
+    assert_non_null(strstr(out_buf, "\nmodel: human\n"));
+    assert_non_null(strstr(out_buf, "\nsegments: 17\n"));
+    assert_non_null(strstr(out_buf, "\nrecord_bytes: 140\n"));
+    assert_non_null(strstr(out_buf, "\nchecksums: ok\n"));
+    assert_true(field("poses") >= 20.0);
+    assert_int_equal((long)field("bytes"), 64L + 140L * (long)field("poses"));
+}
+
+static void test_info_refuses(void **state)
+{
+    char args[2000], bad[700];
+    FILE *in, *out;
+    long n = 0;
+    int c;
+    (void)state;
+    /* another model */
+    snprintf(args, sizeof args, "posedb info '%s' --model sheep", db_path);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "another model"));
+    /* truncated copy, then a copy with one byte changed */
+    snprintf(bad, sizeof bad, "%s/bad.skdb", td_tmpdir());
+    in = fopen(db_path, "rb");
+    out = fopen(bad, "wb");
+    assert_non_null(in);
+    assert_non_null(out);
+    while ((c = fgetc(in)) != EOF && n < 1000) {
+        fputc(c, out);
+        n++;
+    }
+    fclose(in);
+    fclose(out);
+    snprintf(args, sizeof args, "posedb info '%s'", bad);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "not a valid pose database"));
+    in = fopen(db_path, "rb");
+    out = fopen(bad, "wb");
+    n = 0;
+    while ((c = fgetc(in)) != EOF) {
+        fputc(n == 500 ? (c ^ 0x10) : c, out);
+        n++;
+    }
+    fclose(in);
+    fclose(out);
+    assert_int_equal(run(args), 1);
+    assert_non_null(strstr(err_buf, "not a valid pose database"));
+    /* track and eval-init refuse it too, in one line */
+    snprintf(args, sizeof args, "track --model human --init posedb --posedb '%s' --in '%s' --quiet", bad, rec_path);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    snprintf(args, sizeof args, "track --model human --init posedb --posedb '%s/none.skdb' --in '%s' --quiet", td_tmpdir(),
+             rec_path);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "none.skdb"));
+    /* usage errors */
+    assert_int_equal(run("posedb build --model human --out x.skdb"), 2);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(run("posedb frob"), 2);
+    assert_int_equal(run("posedb build --model human --from-synth walk --drop-s 3 --out x.skdb"), 2);
+}
+
+static void test_track_posedb(void **state)
+{
+    char args[3000];
+    (void)state;
+    snprintf(args, sizeof args,
+             "track --model human --init posedb --posedb '%s' --in '%s' --truth '%s' --report '%s/rep.json'", db_path,
+             rec_path, truth_path, td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("init_frame"), 0);
+    assert_true(field("labeling_accuracy") >= 0.97);
+    assert_true(field("joint_error_mean_m") <= 0.06);
+    assert_int_equal((int)field("lost_events"), 0);
+    {
+        char rep[700];
+        snprintf(rep, sizeof rep, "%s/rep.json", td_tmpdir());
+        read_all(rep, out_buf, sizeof out_buf);
+        assert_non_null(strstr(out_buf, "\"method\": \"posedb\""));
+    }
+}
+
+static void test_evalinit_posedb(void **state)
+{
+    char args[3000];
+    double n, w10;
+    (void)state;
+    snprintf(args, sizeof args,
+             "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --every 30 --report '%s/ei.json'",
+             db_path, rec_path, truth_path, td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_non_null(strstr(out_buf, "\nmeasure: all_joints\n"));
+    assert_non_null(strstr(out_buf, "5cm      7cm     10cm     15cm"));
+    n = field("frames_evaluated");
+    assert_int_equal((int)n, 10);
+    assert_int_equal((int)field("failed"), 0);
+    {
+        const char *p = strstr(out_buf, "\ncount ");
+        long fr, a, b, c, d;
+        assert_non_null(p);
+        assert_int_equal(sscanf(p, "\ncount %ld %ld %ld %ld %ld", &fr, &a, &b, &c, &d), 5);
+        w10 = (double)c / n;
+        assert_true(a <= b && b <= c && c <= d);
+        assert_true(w10 >= 0.8);
+    }
+    assert_true(field("time_ms_median") > 0.0);
+    {
+        char rep[700];
+        snprintf(rep, sizeof rep, "%s/ei.json", td_tmpdir());
+        read_all(rep, out_buf, sizeof out_buf);
+        assert_non_null(strstr(out_buf, "\"measure\": \"all_joints\""));
+        assert_non_null(strstr(out_buf, "0.15"));
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_build_and_info),
+        cmocka_unit_test(test_info_refuses),
+        cmocka_unit_test(test_track_posedb),
+        cmocka_unit_test(test_evalinit_posedb),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}
