@@ -7,6 +7,8 @@
  *                                      the input format of fuzz_tracker.c
  *   OUT/corpus_fuzz_wire/NAME.skw         wire packets (frames, a result, end),
  *                                      one alone and several back to back
+ *   OUT/corpus_fuzz_posedb/NAME.bin       a model byte, then a pose database of
+ *                                      a few rotated rest poses
  * Usage: seed_gen OUT   (the directories must exist)
  * Host tooling, not a fuzz target (its name does not start with fuzz_).
  */
@@ -21,6 +23,7 @@
 #include "synth.h"
 #include "sk_wire.h"
 #include "skeltrack/sk_skeleton.h"
+#include "skeltrack/sk_posedb.h"
 
 static FILE *open_out(const char *dir, const char *sub, const char *name)
 {
@@ -146,6 +149,35 @@ static void write_wire_seeds(const char *dir, const rec_t *r)
     fclose(all);
 }
 
+/* Pose-database seeds: byte 0 selects the model (fuzz_posedb.c), then a
+ * database of 6 poses: the rest pose with each segment in turn bent. */
+static void write_posedb_seed(const char *dir, const char *model, int sel)
+{
+    static uint8_t rec[6][SK_POSEDB_RECORD_BYTES(SK_MAX_SEGMENTS)];
+    uint8_t hdr[SK_POSEDB_HEADER_BYTES];
+    const sk_model_t *m = sk_model_builtin(model);
+    uint32_t rb, crc = 0;
+    int k;
+    FILE *f;
+    char name[64];
+    if (m == NULL) exit(1);
+    rb = SK_POSEDB_RECORD_BYTES(m->n_segments);
+    for (k = 0; k < 6; k++) {
+        sk_pose_t p;
+        sk_pose_rest(m, &p);
+        p.q[(uint32_t)(k + 1) % m->n_segments] = sk_quat_from_axis_angle(sk_vec3(1.0f, 0.0f, 0.0f), 0.3f * (float)k);
+        if (sk_posedb_record_write(rec[k], sizeof rec[k], m, &p) != SK_OK) exit(1);
+        crc = sk_posedb_crc32(crc, rec[k], rb);
+    }
+    if (sk_posedb_header_write(hdr, m, 6U, 0.05f, crc) != SK_OK) exit(1);
+    snprintf(name, sizeof name, "%s.bin", model);
+    f = open_out(dir, "corpus_fuzz_posedb", name);
+    fputc(sel, f);
+    fwrite(hdr, 1, sizeof hdr, f);
+    for (k = 0; k < 6; k++) fwrite(rec[k], 1, rb, f);
+    fclose(f);
+}
+
 int main(int argc, char **argv)
 {
     const char *dir;
@@ -227,6 +259,8 @@ int main(int argc, char **argv)
         }
     }
     write_wire_seeds(dir, &rs.rec);
+    write_posedb_seed(dir, "human", 6);
+    write_posedb_seed(dir, "sheep", 1);
     synth_result_free(&rs);
     synth_result_free(&rh);
     return 0;
