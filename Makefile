@@ -125,6 +125,31 @@ $(POSEDB_DIR)/sheep.skdb: $(BUILD)/skeltrack
 	$(BUILD)/skeltrack posedb build --model sheep --thin $(POSEDB_THIN) --seeds 601-602 --seconds 30 \
 	    --from-synth stand,walk,trot,turn,graze,headup,headshake,stopstart,mixed --out $@ --quiet
 
+# ---- pose databases of make bench (tools/bench.sh times the start with each) ---
+#   make bench-posedb   $(BUILD)/bench/posedb_{10k,34k,168k}.skdb: synthetic human
+#                       motion only (no BVH, no thinning), so each build is
+#                       deterministic and its size exact; the commands of
+#                       docs/posedb.md section 6. Rebuilt only with the binary;
+#                       each $@.txt records the command and its build time.
+BENCH_PDB_DIR       = $(BUILD)/bench
+BENCH_PDB           = $(BENCH_PDB_DIR)/posedb_10k.skdb $(BENCH_PDB_DIR)/posedb_34k.skdb \
+                      $(BENCH_PDB_DIR)/posedb_168k.skdb
+BENCH_PDB_ARGS_10k  = --from-synth walk,arms,sit,jump --seeds 601 --seconds 25
+BENCH_PDB_ARGS_34k  = --from-synth walk,arms,sit,jump --seeds 601-603 --seconds 28.5
+BENCH_PDB_ARGS_168k = --from-synth tpose,apose,stand,walk,sit,jump,arms,mixed --seeds 601-607 --seconds 30
+.PHONY: bench-posedb
+bench-posedb: $(BENCH_PDB)
+bench: bench-posedb
+
+$(BENCH_PDB): $(BENCH_PDB_DIR)/posedb_%.skdb: $(BUILD)/skeltrack
+	@mkdir -p $(dir $@)
+	@echo "posedb build $@"
+	@t0=$$(date +%s.%N) && \
+	$(BUILD)/skeltrack posedb build --model human --thin 0 $(BENCH_PDB_ARGS_$*) --out $@.tmp --quiet && \
+	t1=$$(date +%s.%N) && mv $@.tmp $@ && \
+	echo "skeltrack posedb build --model human --thin 0 $(BENCH_PDB_ARGS_$*) --out $(notdir $@)" > $@.txt && \
+	awk -v a="$$t0" -v b="$$t1" 'BEGIN { printf "build_s: %.1f\n", b - a }' >> $@.txt
+
 # make fuzz FUZZ_S=60: every tests/fuzz/fuzz_*.c under libFuzzer (clang), FUZZ_S
 # seconds each; objects, corpora and findings under $(BUILD)/fuzz (tools/fuzz.sh)
 FUZZ_S       ?= 60

@@ -13,8 +13,10 @@
  * sheep with a tail chain of 0, 3 or 7 segments: 17, 20, 24 segments, the
  * model written to a temporary model file so the generator and the tracker
  * read the same one); and the starts alone (k-means on the sheep, the
- * standing start on the human: a fresh tracker and one step per tried
- * frame, as eval-init does). Instruction counts come from callgrind in
+ * standing start on the human, and the pose-database start on the human
+ * with each database given by --posedb: a fresh tracker and one step per
+ * tried frame, as eval-init does; wall-clock and CPU time of the step).
+ * Instruction counts come from callgrind in
  * tools/bench.sh (`--only KEY` runs one case for it) and are passed back
  * with --ipf-file to land in the tables and results.json.
  */
@@ -35,6 +37,7 @@
 #include "eval.h"
 #include "json.h"
 #include "modelfile.h"
+#include "posedb_build.h"
 #include "synth.h"
 #include "skeltrack/sk_tracker.h"
 
@@ -64,12 +67,21 @@ typedef struct {
 
 /* A start measured alone. */
 typedef struct {
-    const char *method, *model;
-    long tried, accepted;
-    double median_ms, p90_ms, max_ms;
+    const char *method, *model, *motion;
+    double seconds;
+    uint64_t seed;
+    long every, tried, accepted;
+    double median_ms, p90_ms, max_ms;   /* wall clock */
+    double cpu_median_ms, cpu_p90_ms;   /* CPU time of this thread */
+    /* pose-database start only (db_poses 0 otherwise) */
+    const char *db_path;
+    long db_poses, db_bytes;
+    double placements, pruned_height, pruned_bound, pruned_occupied, scored; /* means per start */
 } init_row_t;
 
 #define BENCH_MAX_ROWS 24
+#define BENCH_MAX_POSEDB 4
+#define BENCH_POSEDB_EVERY 50 /* 20 starts on the 10 s human walk */
 
 static double now_us(void)
 {
@@ -344,23 +356,37 @@ static double now_ms(void)
     return now_us() * 1e-3;
 }
 
+/* CPU time of the calling thread (the start runs in it alone), ms. */
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 /* A start alone on every `every`-th frame of a synthetic recording: a fresh
- * tracker and one step per frame; times every try, counts the accepted. */
+ * tracker (given the pose database db, db_len when db is not NULL) and one
+ * step per frame; times every try (wall clock and CPU), counts the accepted
+ * and, for the pose-database start, sums its search statistics. */
 static int bench_init(const char *model, const char *motion, double seconds, uint64_t seed, sk_init_method_t method,
-                      long every, const char *method_name, init_row_t *row)
+                      long every, const char *method_name, const uint8_t *db, size_t db_len, init_row_t *row)
 {
     synth_params_t sp;
     synth_result_t r;
     frames_t fr;
     int *lab = NULL;
     char err[256];
-    double *ms;
+    double *ms, *cpu;
     long f, n = 0;
     sk_params_t p;
     memset(row, 0, sizeof *row);
     memset(&fr, 0, sizeof fr);
     row->method = method_name;
     row->model = model;
+    row->motion = motion;
+    row->seconds = seconds;
+    row->seed = seed;
+    row->every = every;
     synth_params_default(&sp, model);
     snprintf(sp.motion, sizeof sp.motion, "%s", motion);
     sp.seconds = seconds;
@@ -370,8 +396,10 @@ static int bench_init(const char *model, const char *motion, double seconds, uin
         return -1;
     }
     ms = malloc(sizeof(double) * (size_t)(r.n_frames / every + 1));
-    if (!ms || build_frames(&r, &fr, &lab) != 0) {
+    cpu = malloc(sizeof(double) * (size_t)(r.n_frames / every + 1));
+    if (!ms || !cpu || build_frames(&r, &fr, &lab) != 0) {
         free(ms);
+        free(cpu);
         free(lab);
         free_frames(&fr);
         synth_result_free(&r);
@@ -382,28 +410,73 @@ static int bench_init(const char *model, const char *motion, double seconds, uin
     p.init_method = method;
     for (f = 0; f < r.n_frames; f += every) {
         sk_frame_t in;
-        double t0, t1;
+        double t0, t1, c0, c1;
         if (sk_tracker_init(&g_t, &p, sk_model_builtin(model)) != SK_OK) break;
+        /* validates the whole database (CRCs) each time: outside the timing */
+        if (db && sk_tracker_set_posedb(&g_t, db, db_len) != SK_OK) {
+            cli_error("bench: not a valid pose database for model %s", model);
+            break;
+        }
         in.t_us = fr.t_us[f];
         in.n_obs = fr.n_obs[f];
         in.xyz = &fr.xyz[(size_t)f * SK_MAX_OBS * 3];
+        c0 = cpu_ms();
         t0 = now_ms();
         (void)sk_tracker_step(&g_t, &in, &g_res);
         t1 = now_ms();
-        ms[n++] = t1 - t0;
+        c1 = cpu_ms();
+        ms[n] = t1 - t0;
+        cpu[n] = c1 - c0;
+        n++;
         row->accepted += (g_res.flags & SK_RF_INIT) && g_res.pose_valid;
+        if (db) {
+            row->placements += g_t.pdb.stats.placements;
+            row->pruned_height += g_t.pdb.stats.pruned_height;
+            row->pruned_bound += g_t.pdb.stats.pruned_bound;
+            row->pruned_occupied += g_t.pdb.stats.pruned_occupied;
+            row->scored += g_t.pdb.stats.scored;
+        }
     }
     row->tried = n;
     if (n > 0) {
         row->median_ms = eval_percentile(ms, n, 50.0);
         row->p90_ms = eval_percentile(ms, n, 90.0);
         row->max_ms = eval_percentile(ms, n, 100.0);
+        row->cpu_median_ms = eval_percentile(cpu, n, 50.0);
+        row->cpu_p90_ms = eval_percentile(cpu, n, 90.0);
+        row->placements /= (double)n;
+        row->pruned_height /= (double)n;
+        row->pruned_bound /= (double)n;
+        row->pruned_occupied /= (double)n;
+        row->scored /= (double)n;
     }
     free(ms);
+    free(cpu);
     free(lab);
     free_frames(&fr);
     synth_result_free(&r);
     return n > 0 ? 0 : -1;
+}
+
+/* The pose-database start on the human walk (seed 9003: the databases of
+ * tools/bench.sh hold seeds 601-607 only) with the database at path. */
+static int bench_init_posedb(const char *path, init_row_t *row)
+{
+    uint8_t *db = NULL;
+    size_t len = 0;
+    char err[256];
+    int rc;
+    if (posedb_load_file(path, &db, &len, err, sizeof err) != 0) {
+        cli_error("bench: %s", err);
+        return -1;
+    }
+    rc = bench_init("human", "walk", 10.0, 9003, SK_INIT_POSEDB, BENCH_POSEDB_EVERY, "posedb", db, len, row);
+    row->db_path = path;
+    row->db_poses = (long)g_t.pdb.db.n_poses;
+    row->db_bytes = (long)len;
+    free(db);
+    if (rc != 0) cli_error("bench: %s: the pose-database start was not timed", path);
+    return rc;
 }
 
 /* The cases, by key (--only KEY, --ipf-file lines). tail >= 0: the sheep
@@ -478,11 +551,12 @@ static void usage(FILE *f)
 {
     int i;
     fprintf(f, "usage: skeltrack bench [--seconds S] [--quick] [--only KEY] [--json OUT.json] [--md OUT.md]\n"
-               "                       [--ipf-file FILE]\n"
+               "                       [--ipf-file FILE] [--posedb DB.skdb]...\n"
                "  --quick        the warm-up and the sheep 36-marker case only\n"
+               "  --posedb DB    time the pose-database start with this human database (up to %d)\n"
                "  --only KEY     one case (no warm-up, no extras), for callgrind; prints stepped_frames: N\n"
                "  --ipf-file F   lines \"KEY INSTRUCTIONS_PER_FRAME\" measured by callgrind (tools/bench.sh)\n"
-               "keys:");
+               "keys:", BENCH_MAX_POSEDB);
     for (i = 0; i < N_CASES; i++) fprintf(f, " %s", g_cases[i].key);
     fprintf(f, "\n");
 }
@@ -490,11 +564,12 @@ static void usage(FILE *f)
 int cmd_bench(int argc, char **argv)
 {
     const char *json_path = NULL, *md_path = NULL, *only = NULL, *ipf_path = NULL;
+    const char *pdb_path[BENCH_MAX_POSEDB];
     double seconds = 20.0, ipf_sheep, ipf_human;
-    int i, n = 0, n_init = 0, quick = 0, rc = 0;
+    int i, n = 0, n_init = 0, n_pdb = 0, n_pdb_rows = 0, quick = 0, rc = 0;
     static bench_row_t rows[BENCH_MAX_ROWS];
     static double row_ipf[BENCH_MAX_ROWS];
-    init_row_t inits[4];
+    init_row_t inits[2 + BENCH_MAX_POSEDB];
     FILE *md;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -505,6 +580,14 @@ int cmd_bench(int argc, char **argv)
         else if (!strcmp(a, "--seconds")) { NEEDV; seconds = atof(v); }
         else if (!strcmp(a, "--only")) { NEEDV; only = v; }
         else if (!strcmp(a, "--ipf-file")) { NEEDV; ipf_path = v; }
+        else if (!strcmp(a, "--posedb")) {
+            NEEDV;
+            if (n_pdb == BENCH_MAX_POSEDB) {
+                cli_error("bench: at most %d --posedb databases", BENCH_MAX_POSEDB);
+                return 2;
+            }
+            pdb_path[n_pdb++] = v;
+        }
         else if (!strcmp(a, "--quick")) quick = 1;
         else if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
             usage(stdout);
@@ -542,8 +625,14 @@ int cmd_bench(int argc, char **argv)
         }
     }
     if (!quick) {
-        if (bench_init("sheep", "mixed", 10.0, 9002, SK_INIT_KMEANS, 10, "kmeans", &inits[n_init]) == 0) n_init++;
-        if (bench_init("human", "walk", 10.0, 9003, SK_INIT_TPOSE, 25, "tpose", &inits[n_init]) == 0) n_init++;
+        if (bench_init("sheep", "mixed", 10.0, 9002, SK_INIT_KMEANS, 10, "kmeans", NULL, 0, &inits[n_init]) == 0) n_init++;
+        if (bench_init("human", "walk", 10.0, 9003, SK_INIT_TPOSE, 25, "tpose", NULL, 0, &inits[n_init]) == 0) n_init++;
+        for (i = 0; i < n_pdb; i++) {
+            if (bench_init_posedb(pdb_path[i], &inits[n_init]) == 0) {
+                n_init++;
+                n_pdb_rows++;
+            }
+        }
     }
     ipf_sheep = ipf_lookup(ipf_path, "sheep");
     ipf_human = ipf_lookup(ipf_path, "human");
@@ -579,17 +668,47 @@ int cmd_bench(int argc, char **argv)
                 3 + 3 * r->segments, r->frames, ipf, r->fps_median, r->p50_us, r->p90_us, r->p99_us, r->accuracy);
     }
     fprintf(md, "\n### Starts (initialization alone: a fresh tracker and one step per tried frame)\n\n");
-    fprintf(md, "| method | recording | frames tried | accepted | median ms | p90 ms | max ms |\n|---|---|---|---|---|---|---|\n");
+    fprintf(md, "| method | recording | frames tried | accepted | median ms | p90 ms | max ms | CPU median ms | CPU p90 ms |\n"
+                "|---|---|---|---|---|---|---|---|---|\n");
     for (i = 0; i < n_init; i++) {
         const init_row_t *r = &inits[i];
-        fprintf(md, "| %s | %s, 10 s, every %s frame | %ld | %ld | %.3f | %.3f | %.3f |\n", r->method,
-                !strcmp(r->model, "sheep") ? "sheep mixed seed 9002" : "human walk seed 9003",
-                !strcmp(r->model, "sheep") ? "10th" : "25th", r->tried, r->accepted, r->median_ms, r->p90_ms, r->max_ms);
+        char method[64];
+        if (r->db_poses > 0) snprintf(method, sizeof method, "posedb, %ld poses", r->db_poses);
+        else snprintf(method, sizeof method, "%s", r->method);
+        fprintf(md, "| %s | %s %s seed %llu, %.0f s, every %ldth frame | %ld | %ld | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+                method, r->model, r->motion, (unsigned long long)r->seed, r->seconds, r->every, r->tried, r->accepted,
+                r->median_ms, r->p90_ms, r->max_ms, r->cpu_median_ms, r->cpu_p90_ms);
     }
-    /* BENCH-POSEDB: the pose-database start (paper: 388.6 +- 206.4 s with
-     * 170k poses) is being built elsewhere; when sk_init_posedb lands, time
-     * it here at 10k / 34k / 170k poses like the two rows above. */
-    fprintf(md, "| posedb | - | - | - | not built yet | | |\n");
+    /* BENCH-POSEDB: the pose-database start (paper: 388.6 +- 206.4 s per
+     * start with 170k poses, eight threads) with the databases tools/bench.sh
+     * builds (make bench-posedb); its search per start below. */
+    if (!quick && n_pdb == 0) {
+        fprintf(md, "| posedb | - | - | - | not measured (no --posedb database) | | | | |\n");
+    } else if (!quick && n_pdb_rows < n_pdb) {
+        fprintf(md, "| posedb | - | - | - | %d of %d databases not measured (see the errors) | | | | |\n",
+                n_pdb - n_pdb_rows, n_pdb);
+    }
+    if (n_pdb_rows > 0) {
+        fprintf(md, "\nPose-database start, per start (means over the frames tried; docs/posedb.md section 4): a database "
+                    "pose whose implied height is implausible is dropped before it is placed; the others are placed at "
+                    "2 or 4 headings, and a placement is pruned by the partial log-likelihood bound or by too few "
+                    "occupied segments, else fully scored.\n\n");
+        fprintf(md, "| database | poses | bytes | poses dropped by height | placements | pruned by bound | pruned: occupied | pruned (share of placements) | fully scored |\n"
+                    "|---|---|---|---|---|---|---|---|---|\n");
+        for (i = 0; i < n_init; i++) {
+            const init_row_t *r = &inits[i];
+            const char *base;
+            double pr;
+            if (r->db_poses == 0) continue;
+            base = strrchr(r->db_path, '/');
+            base = base ? base + 1 : r->db_path;
+            /* pruned_height counts poses, which make no placements */
+            pr = r->pruned_bound + r->pruned_occupied;
+            fprintf(md, "| %s | %ld | %ld | %.0f | %.0f | %.0f | %.0f | %.0f (%.1f %%) | %.0f |\n", base, r->db_poses,
+                    r->db_bytes, r->pruned_height, r->placements, r->pruned_bound, r->pruned_occupied, pr,
+                    r->placements > 0 ? 100.0 * pr / r->placements : 0.0, r->scored);
+        }
+    }
     if (md != stdout && fclose(md) != 0) {
         cli_error("%s: write failed", md_path);
         rc = 1;
@@ -632,12 +751,31 @@ int cmd_bench(int argc, char **argv)
             json_num(&j, "median_ms", inits[i].median_ms);
             json_num(&j, "p90_ms", inits[i].p90_ms);
             json_num(&j, "max_ms", inits[i].max_ms);
+            json_num(&j, "cpu_median_ms", inits[i].cpu_median_ms);
+            json_num(&j, "cpu_p90_ms", inits[i].cpu_p90_ms);
+            if (inits[i].db_poses > 0) {
+                const init_row_t *r = &inits[i];
+                double pr = r->pruned_bound + r->pruned_occupied;
+                json_str(&j, "posedb", r->db_path);
+                json_int(&j, "posedb_poses", r->db_poses);
+                json_int(&j, "posedb_bytes", r->db_bytes);
+                json_obj_begin(&j, "per_start");
+                json_num(&j, "placements", r->placements);
+                json_num(&j, "poses_pruned_height", r->pruned_height);
+                json_num(&j, "pruned_bound", r->pruned_bound);
+                json_num(&j, "pruned_occupied", r->pruned_occupied);
+                json_num(&j, "scored", r->scored);
+                json_num(&j, "pruned_share", r->placements > 0 ? pr / r->placements : 0.0);
+                json_obj_end(&j);
+            }
             json_obj_end(&j);
         }
-        json_obj_begin(&j, NULL);
-        json_str(&j, "method", "posedb");
-        json_str(&j, "status", "not built yet");
-        json_obj_end(&j);
+        if (!quick && (n_pdb == 0 || n_pdb_rows < n_pdb)) {
+            json_obj_begin(&j, NULL);
+            json_str(&j, "method", "posedb");
+            json_str(&j, "status", n_pdb == 0 ? "not measured (no --posedb database)" : "some databases not measured");
+            json_obj_end(&j);
+        }
         json_arr_end(&j);
         json_obj_end(&j);
         if (json_finish(&j) != 0 || fclose(f) != 0) {

@@ -8,6 +8,8 @@
 # is a bug, not a measurement).
 #
 # Seeds 9000-9004 are kept for benchmarking (tuning and make eval use others).
+# The pose databases of the posedb start rows ($BUILD/bench/posedb_*.skdb,
+# seeds 601-607) come from `make bench-posedb`, a prerequisite of `make bench`.
 set -eu
 B=${BUILD:-build}
 S="$B/skeltrack"
@@ -54,8 +56,27 @@ else
 fi
 
 # ---- step timing, sweeps, starts --------------------------------------------
-say "tracker step timing, markers and segments sweeps, starts (about a minute)"
-"$S" bench --seconds 20 --ipf-file "$IPF" --json "$O/results.json" --md "$O/tracker.md"
+# The pose-database start is timed with each database of `make bench-posedb`
+# (about 10k, 34k and 170k poses; 20 starts each, about 30 s in all).
+PDB_ARGS=""
+PDB_LIST=""
+for k in 10k 34k 168k; do
+    db="$O/posedb_$k.skdb"
+    if [ -f "$db" ]; then
+        PDB_ARGS="$PDB_ARGS --posedb $db"
+        PDB_LIST="$PDB_LIST $db"
+    else
+        problem "pose database $db missing (make BUILD=$B bench-posedb builds it): no posedb row for it"
+    fi
+done
+say "tracker step timing, markers and segments sweeps, starts (about a minute and a half)"
+t_bench=$(date +%s)
+# shellcheck disable=SC2086 # PDB_ARGS: words by design (paths without spaces)
+"$S" bench --seconds 20 --ipf-file "$IPF" --json "$O/results.json" --md "$O/tracker.md" $PDB_ARGS
+say "  skeltrack bench: $(($(date +%s) - t_bench)) s"
+if grep -q "databases not measured" "$O/tracker.md"; then
+    problem "a pose database could not be timed (skeltrack bench printed why)"
+fi
 cat "$O/tracker.md"
 
 # ---- recordings behind the figures ------------------------------------------
@@ -77,10 +98,11 @@ SM="$O/sheep_mixed"
 say "eval-init: k-means on the sheep (Table II measure)"
 "$S" eval-init --model sheep --method kmeans --in "$SM.c3d" --truth "$SM.truth.csv" --every 10 \
     --report "$O/init_kmeans.json" > "$O/init_kmeans.txt" || problem "eval-init kmeans failed"
-# BENCH-POSEDB: Table I is the pose-database start's table. Until that start
-# lands (sim/cmd_bench.c prints its row as "not built yet"), the human bars
-# use the standing start; then run `eval-init --method posedb` here (at 10k,
-# 34k and 170k poses) and plot it with `--paper table1` next to these.
+# BENCH-POSEDB: Table I is the pose-database start's table. Its time per
+# start is measured above (skeltrack bench --posedb, the databases of make
+# bench-posedb); its accuracy is not yet drawn here: the human bars use the
+# standing start. Next: `eval-init --method posedb --posedb $O/posedb_34k.skdb`
+# here and plot it with `--paper table1` next to these.
 say "eval-init: standing start on the human (Table I measure)"
 "$S" eval-init --model human --method tpose --in "$H.c3d" --truth "$H.truth.csv" --every 20 \
     --report "$O/init_tpose.json" > "$O/init_tpose.txt" || problem "eval-init tpose failed"
@@ -109,7 +131,7 @@ plot fig4_velocity velocity --joint l_elbow --in "$H.joints.csv" --label "update
 plot table2_kmeans init --report "$O/init_kmeans.json" --paper table2 \
     --title "K-means start on the sheep against the paper's Table II"
 plot table1_start init --report "$O/init_tpose.json" --paper table1 \
-    --title "Standing start on the human against the paper's Table I (pose database: not built yet)"
+    --title "Standing start on the human against the paper's Table I (pose-database start: not drawn here yet)"
 plot bench_markers bench --in "$O/results.json" --x markers
 plot bench_segments bench --in "$O/results.json" --x segments
 
@@ -131,6 +153,14 @@ elapsed=$(($(date +%s) - t_start))
     echo "the callgrind instruction counts are the stable measure. All figures: \`build/bench/results.json\`."
     echo
     cat "$O/tracker.md"
+    if [ -n "$PDB_LIST" ]; then
+        echo
+        echo "Pose databases (\`make bench-posedb\`; cached in \`$O/\`, rebuilt only with the binary; synthetic human motion without thinning, deterministic; the timed recording's seed 9003 is in none of them):"
+        echo
+        for db in $PDB_LIST; do
+            echo "- \`$(basename "$db")\`: \`$(head -n 1 "$db.txt" 2>/dev/null)\` (built in $(num "$db.txt" build_s 2>/dev/null) s)"
+        done
+    fi
     echo
     echo "### Figures"
     echo
@@ -143,7 +173,7 @@ elapsed=$(($(date +%s) - t_start))
     echo "| ![lambda_50](figures/fig3_lambda50.svg) | Fig. 3: lambda_50 over time, human walk, T-pose start, update step on and off: mean $(num "$H.on.txt" lambda50_mean) / $(num "$H.off.txt" lambda50_mean) m^2 |"
     echo "| ![velocity](figures/fig4_velocity.svg) | Fig. 4: speed of the left elbow, update on and off; mean joint acceleration $(num "$H.on.txt" joint_accel_mean_mps2) / $(num "$H.off.txt" joint_accel_mean_mps2) m/s^2 (all joints, whole run) |"
     echo "| ![Table II](figures/table2_kmeans.svg) | Table II: k-means start, sheep mixed 30 s seed 9002, every 10th frame: $(pct "$O/init_kmeans.txt" 2) / $(pct "$O/init_kmeans.txt" 3) / $(pct "$O/init_kmeans.txt" 4) / $(pct "$O/init_kmeans.txt" 5) within 3/5/7/10 cm (paper 13.87 / 48.27 / 60.95 / 80.67 %) |"
-    echo "| ![Table I](figures/table1_start.svg) | Table I measure with the standing start (human walk 20 s seed 9003, every 20th frame): $(pct "$O/init_tpose.txt" 2) / $(pct "$O/init_tpose.txt" 3) / $(pct "$O/init_tpose.txt" 4) / $(pct "$O/init_tpose.txt" 5) within 3/5/7/10 cm; the paper's pose database: 22.33 / 54.37 / 81.55 / 89.32 % within 5/7/10/15 cm. Pose-database start: not built yet |"
+    echo "| ![Table I](figures/table1_start.svg) | Table I measure with the standing start (human walk 20 s seed 9003, every 20th frame): $(pct "$O/init_tpose.txt" 2) / $(pct "$O/init_tpose.txt" 3) / $(pct "$O/init_tpose.txt" 4) / $(pct "$O/init_tpose.txt" 5) within 3/5/7/10 cm; the paper's pose database: 22.33 / 54.37 / 81.55 / 89.32 % within 5/7/10/15 cm. Pose-database start: timed in the starts table above, its bars not drawn yet |"
     echo "| ![markers](figures/bench_markers.svg) | step cost against markers (table above) |"
     echo "| ![segments](figures/bench_segments.svg) | step cost against segments (table above) |"
     echo
