@@ -28,28 +28,8 @@ static char err_buf[OUT_MAX];
 
 static int setup(void **state)
 {
-    const char *b = getenv("BUILD");
-    struct stat st;
     (void)state;
-    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
-    if (stat(bin, &st) != 0) {
-        fprintf(stderr, "test_cli: %s does not exist; run `make` (or `make test`) first\n", bin);
-        return -1;
-    }
-    return 0;
-}
-
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    buf[0] = 0;
-    if (f == NULL) {
-        return;
-    }
-    n = fread(buf, 1, cap - 1, f);
-    buf[n] = 0;
-    fclose(f);
+    return td_cli_bin(bin, sizeof bin, "test_cli");
 }
 
 /* Run "bin ARGS", capture stdout and stderr; returns the exit status
@@ -57,18 +37,8 @@ static void read_all(const char *path, char *buf, size_t cap)
 static int run(const char *args)
 {
     char cmd[4096];
-    char o[600], e[600];
-    int rc;
-    snprintf(o, sizeof o, "%s/out.txt", td_tmpdir());
-    snprintf(e, sizeof e, "%s/err.txt", td_tmpdir());
-    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s'", bin, args, o, e);
-    rc = system(cmd);
-    read_all(o, out_buf, sizeof out_buf);
-    read_all(e, err_buf, sizeof err_buf);
-    if (rc == -1 || !WIFEXITED(rc)) {
-        return -1;
-    }
-    return WEXITSTATUS(rc);
+    snprintf(cmd, sizeof cmd, "%s %s", bin, args);
+    return td_run_cmd(td_tmpdir(), cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
 static int count_lines(const char *s)

@@ -153,19 +153,6 @@ static char tmp[512];
 static char out_buf[OUT_MAX];
 static char err_buf[OUT_MAX];
 
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    buf[0] = 0;
-    if (f == NULL) {
-        return;
-    }
-    n = fread(buf, 1, cap - 1, f);
-    buf[n] = 0;
-    fclose(f);
-}
-
 static void write_file(const char *name, const void *data, size_t n)
 {
     char p[700];
@@ -196,19 +183,10 @@ static void expand(const char *s, char *out, size_t cap)
  * normally (a signal), else its exit status. */
 static int run(const char *args)
 {
-    char cmd[4096], o[700], e[700];
-    int rc;
-    snprintf(o, sizeof o, "%s/out.txt", tmp);
-    snprintf(e, sizeof e, "%s/err.txt", tmp);
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "%s %s", bin, args);
     /* timeout(1): a command that hangs on bad input fails its case (124) */
-    snprintf(cmd, sizeof cmd, "timeout 60 %s %s </dev/null >'%s' 2>'%s'", bin, args, o, e);
-    rc = system(cmd);
-    read_all(o, out_buf, sizeof out_buf);
-    read_all(e, err_buf, sizeof err_buf);
-    if (rc == -1 || !WIFEXITED(rc)) {
-        return -1;
-    }
-    return WEXITSTATUS(rc);
+    return td_run_cmd(tmp, cmd, 60U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
 static int group_setup(void **state)

@@ -31,34 +31,12 @@ static char err_buf[OUT_MAX];
 static char svg[OUT_MAX];
 static char dir[600];
 
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    buf[0] = 0;
-    if (f == NULL) {
-        return;
-    }
-    n = fread(buf, 1, cap - 1, f);
-    buf[n] = 0;
-    fclose(f);
-}
-
 /* Run "bin ARGS", capture stdout and stderr; the exit status or -1. */
 static int run(const char *args)
 {
-    char cmd[8192], o[700], e[700];
-    int rc;
-    snprintf(o, sizeof o, "%s/out.txt", dir);
-    snprintf(e, sizeof e, "%s/err.txt", dir);
-    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s'", bin, args, o, e);
-    rc = system(cmd);
-    read_all(o, out_buf, sizeof out_buf);
-    read_all(e, err_buf, sizeof err_buf);
-    if (rc == -1 || !WIFEXITED(rc)) {
-        return -1;
-    }
-    return WEXITSTATUS(rc);
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "%s %s", bin, args);
+    return td_run_cmd(dir, cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
 static int count_lines(const char *s)
@@ -167,13 +145,9 @@ static char path_h[700], path_hj[700], path_hj0[700], path_hl[700], path_hf[700]
 
 static int setup(void **state)
 {
-    const char *b = getenv("BUILD");
-    struct stat st;
     char args[4096];
     (void)state;
-    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
-    if (stat(bin, &st) != 0) {
-        fprintf(stderr, "test_plot: %s does not exist; run `make` (or `make test`) first\n", bin);
+    if (td_cli_bin(bin, sizeof bin, "test_plot") != 0) {
         return -1;
     }
     snprintf(dir, sizeof dir, "%s", td_tmpdir());
@@ -212,7 +186,7 @@ static void test_frame_log(void **state)
     static char csv[OUT_MAX];
     long rows, i, valid = 0;
     (void)state;
-    read_all(path_hf, csv, sizeof csv);
+    td_read_all(path_hf, csv, sizeof csv);
     assert_true(strncmp(csv, "frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,n_markers,cost_m2,lambda50_m2\n",
                         strlen("frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,n_markers,cost_m2,lambda50_m2\n")) == 0);
     /* 4 s at 100 Hz: a row a frame */
@@ -228,7 +202,7 @@ static void test_frame_log(void **state)
         snprintf(p2, sizeof p2, "%s/h.frames2.csv", dir);
         snprintf(args, sizeof args, "track --model human --init tpose --in '%s' --frame-log '%s' --quiet", path_h, p2);
         assert_int_equal(run(args), 0);
-        read_all(p2, csv2, sizeof csv2);
+        td_read_all(p2, csv2, sizeof csv2);
         assert_string_equal(csv, csv2);
     }
 }
@@ -246,7 +220,7 @@ static void test_velocity(void **state)
              path_hj0, out);
     assert_int_equal(run(args), 0);
     assert_string_equal(err_buf, "");
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\""));
     assert_non_null(strstr(svg, "Velocity of joint l_elbow"));
     assert_non_null(strstr(svg, ">time (s)</text>"));
@@ -256,12 +230,12 @@ static void test_velocity(void **state)
     assert_non_null(strstr(svg, ">0.0</text>")); /* a y tick label */
     assert_non_null(strstr(svg, "</svg>"));
     /* one sample per frame pair with both positions, per run */
-    read_all(path_hj, csv, sizeof csv);
+    td_read_all(path_hj, csv, sizeof csv);
     col = header_col(csv, "l_elbow.x");
     assert_true(col > 1);
     ra = cells_present(csv, col, 0, has_a, 100000);
     for (i = 1; i < ra; i++) expect += has_a[i] && has_a[i - 1];
-    read_all(path_hj0, csv, sizeof csv);
+    td_read_all(path_hj0, csv, sizeof csv);
     rb = cells_present(csv, col, 0, has_b, 100000);
     for (i = 1; i < rb; i++) expect += has_b[i] && has_b[i - 1];
     assert_int_equal(ra, 400);
@@ -270,7 +244,7 @@ static void test_velocity(void **state)
     /* a time window keeps fewer points; a component gives a signed axis */
     snprintf(args, sizeof args, "plot velocity --joint l_elbow --in '%s' --from 1 --to 2 --component z -o '%s'", path_hj, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, ">l_elbow velocity z (m/s)</text>"));
     assert_true(count_series_points(svg) <= 101 && count_series_points(svg) >= 95);
 }
@@ -285,16 +259,16 @@ static void test_lambda(void **state)
     snprintf(args, sizeof args, "plot lambda --in '%s' --label 'update on' --in '%s' --label 'update off' -o '%s'", path_hf,
              path_hf0, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, "over time</text>"));
     assert_non_null(strstr(svg, "(m\xc2\xb2, log scale)</text>"));
     assert_non_null(strstr(svg, ">update on (mean "));
     assert_non_null(strstr(svg, ">update off (mean "));
     assert_non_null(strstr(svg, ">0.001</text>") != NULL ? strstr(svg, ">0.001</text>") : strstr(svg, ">0.0001</text>"));
-    read_all(path_hf, csv, sizeof csv);
+    td_read_all(path_hf, csv, sizeof csv);
     r = cells_present(csv, 10, 1, has_a, 100000);
     for (i = 0; i < r; i++) expect += has_a[i];
-    read_all(path_hf0, csv, sizeof csv);
+    td_read_all(path_hf0, csv, sizeof csv);
     r = cells_present(csv, 10, 1, has_b, 100000);
     for (i = 0; i < r; i++) expect += has_b[i];
     assert_int_equal(count_series_points(svg), expect);
@@ -306,13 +280,13 @@ static void test_lambda(void **state)
         snprintf(args, sizeof args, "plot lambda --in '%s' --label 'update on' --in '%s' --label 'update off' -o '%s'", path_hf,
                  path_hf0, out2);
         assert_int_equal(run(args), 0);
-        read_all(out2, svg2, sizeof svg2);
+        td_read_all(out2, svg2, sizeof svg2);
         assert_string_equal(svg, svg2);
     }
     /* --linear */
     snprintf(args, sizeof args, "plot lambda --in '%s' --linear -o '%s'", path_hf, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_null(strstr(svg, "log scale"));
 }
 
@@ -336,7 +310,7 @@ static void test_init_bars(void **state)
                     " \"time_ms\": {\"median\": 1.5, \"max\": 4.0}}\n");
     snprintf(args, sizeof args, "plot init --report '%s' -o '%s'", rep, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, "Table II"));
     assert_non_null(strstr(svg, ">&lt; 3 cm</text>"));
     assert_non_null(strstr(svg, ">&lt; 10 cm</text>"));
@@ -357,7 +331,7 @@ static void test_init_bars(void **state)
     write_file(rep, "{\"method\": \"tpose\", \"measure\": \"all_joints\", \"frames_evaluated\": 10, \"failed\": 0,"
                     " \"thresholds_m\": [0.03, 0.05, 0.07, 0.1], \"within\": [0, 0.1, 0.2, 0.3]}");
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, ">89.3%</text>"));
     assert_non_null(strstr(svg, ">22.3%</text>"));
     assert_non_null(strstr(svg, ">&lt; 15 cm</text>"));
@@ -365,7 +339,7 @@ static void test_init_bars(void **state)
     /* --paper none: our bars alone */
     snprintf(args, sizeof args, "plot init --report '%s' --paper none -o '%s'", rep, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_int_equal(count_str(svg, "fill=\"#9a9a9a\""), 0);
 }
 
@@ -376,7 +350,7 @@ static void test_frame(void **state)
     snprintf(out, sizeof out, "%s/frame.svg", dir);
     snprintf(args, sizeof args, "plot frame --labeled '%s' --joints '%s' --frame 200 -o '%s'", path_hl, path_hj, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, "side view"));
     assert_non_null(strstr(svg, "top view"));
     assert_non_null(strstr(svg, ">height (m)</text>"));
@@ -407,7 +381,7 @@ static void test_bench_plot(void **state)
                     "]}\n");
     snprintf(args, sizeof args, "plot bench --in '%s' --x markers -o '%s'", rep, out);
     assert_int_equal(run(args), 0);
-    read_all(out, svg, sizeof svg);
+    td_read_all(out, svg, sizeof svg);
     assert_non_null(strstr(svg, ">markers on the subject</text>"));
     assert_non_null(strstr(svg, ">instructions per frame (millions)</text>"));
     assert_non_null(strstr(svg, "wall-clock time per frame"));

@@ -36,33 +36,9 @@ static char err_buf[OUT_MAX];
 static char dir[512];
 static char path_h[PATH_LEN], path_hl[PATH_LEN], path_hj[PATH_LEN], path_html[PATH_LEN];
 
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    buf[0] = 0;
-    if (f == NULL) {
-        return;
-    }
-    n = fread(buf, 1, cap - 1, f);
-    buf[n] = 0;
-    fclose(f);
-}
-
 static int run_cmd(const char *cmd_line)
 {
-    char cmd[12288], o[PATH_LEN], e[PATH_LEN];
-    int rc;
-    snprintf(o, sizeof o, "%s/out.txt", dir);
-    snprintf(e, sizeof e, "%s/err.txt", dir);
-    snprintf(cmd, sizeof cmd, "%s >'%s' 2>'%s'", cmd_line, o, e);
-    rc = system(cmd);
-    read_all(o, out_buf, sizeof out_buf);
-    read_all(e, err_buf, sizeof err_buf);
-    if (rc == -1 || !WIFEXITED(rc)) {
-        return -1;
-    }
-    return WEXITSTATUS(rc);
+    return td_run_cmd(dir, cmd_line, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
 static int run(const char *args)
@@ -83,13 +59,9 @@ static int count_lines(const char *s)
 
 static int setup(void **state)
 {
-    const char *b = getenv("BUILD");
-    struct stat st;
     char args[4096];
     (void)state;
-    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
-    if (stat(bin, &st) != 0) {
-        fprintf(stderr, "test_view: %s does not exist; run `make` (or `make test`) first\n", bin);
+    if (td_cli_bin(bin, sizeof bin, "test_view") != 0) {
         return -1;
     }
     /* absolute: chromium gets a file:// URL */
@@ -136,7 +108,7 @@ static void test_page(void **state)
     assert_non_null(strstr(out_buf, "\nframes_in_page: 300\n"));
     assert_non_null(strstr(out_buf, "\nevery: 1\n"));
     assert_non_null(strstr(out_buf, "\njoints: 22\n"));
-    read_all(path_html, page, sizeof page);
+    td_read_all(path_html, page, sizeof page);
     assert_true(strncmp(page, "<!DOCTYPE html>", 15) == 0);
     assert_non_null(strstr(page, "<canvas id=\"cv\""));
     assert_non_null(strstr(page, "id=\"play\""));
@@ -159,7 +131,7 @@ static void test_page(void **state)
         snprintf(p2, sizeof p2, "%s/view2.html", dir);
         snprintf(args, sizeof args, "view '%s' '%s' '%s' -o '%s'", path_h, path_hl, path_hj, p2);
         assert_int_equal(run(args), 0);
-        read_all(p2, page2, sizeof page2);
+        td_read_all(p2, page2, sizeof page2);
         assert_string_equal(page, page2);
     }
 }
@@ -174,7 +146,7 @@ static void test_decimation(void **state)
     assert_non_null(strstr(out_buf, "\nframes_in_page: 38\n")); /* every 8th of 300 */
     assert_non_null(strstr(out_buf, "\nevery: 8\n"));
     assert_non_null(strstr(out_buf, "decimated: every 8-th frame"));
-    read_all(p2, page, sizeof page);
+    td_read_all(p2, page, sizeof page);
     assert_non_null(strstr(page, "38 of 300 frames shown (every 8-th frame"));
     assert_non_null(strstr(page, "\"every\": 8"));
 }

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 static int is_dir(const char *p)
@@ -59,4 +60,55 @@ const char *td_tmpdir(void)
         }
     }
     return dir;
+}
+
+int td_cli_bin(char *buf, size_t len, const char *who)
+{
+    const char *b = getenv("BUILD");
+    struct stat st;
+    snprintf(buf, len, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
+    if (stat(buf, &st) != 0) {
+        fprintf(stderr, "%s: %s does not exist; run `make` (or `make test`) first\n", who, buf);
+        return -1;
+    }
+    return 0;
+}
+
+void td_read_all(const char *path, char *buf, size_t cap)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n = 0;
+    buf[0] = 0;
+    if (f == NULL) {
+        return;
+    }
+    n = fread(buf, 1, cap - 1, f);
+    buf[n] = 0;
+    fclose(f);
+}
+
+int td_run_cmd(const char *dir, const char *cmd, unsigned timeout_s, char *out, size_t out_cap, char *err,
+               size_t err_cap)
+{
+    size_t n = strlen(cmd) + 2 * strlen(dir) + 64;
+    char *line = malloc(n);
+    char o[1024], e[1024], t[32] = "";
+    int rc;
+    if (line == NULL) {
+        return -1;
+    }
+    snprintf(o, sizeof o, "%s/out.txt", dir);
+    snprintf(e, sizeof e, "%s/err.txt", dir);
+    if (timeout_s > 0) {
+        snprintf(t, sizeof t, "timeout %u ", timeout_s);
+    }
+    snprintf(line, n, "%s%s </dev/null >'%s' 2>'%s'", t, cmd, o, e);
+    rc = system(line);
+    free(line);
+    td_read_all(o, out, out_cap);
+    td_read_all(e, err, err_cap);
+    if (rc == -1 || !WIFEXITED(rc)) {
+        return -1;
+    }
+    return WEXITSTATUS(rc);
 }

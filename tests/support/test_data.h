@@ -22,4 +22,19 @@ const char *td_path(char *buf, size_t len, const char *rel);
 /* A fresh scratch directory for this test binary under $BUILD/tmp (created). */
 const char *td_tmpdir(void);
 
+/* $BUILD/skeltrack (build/ by default) into buf; 0, or -1 with a message
+ * naming the test (who) when the binary does not exist. */
+int td_cli_bin(char *buf, size_t len, const char *who);
+
+/* The file at path into buf, NUL-terminated, cut to cap - 1 bytes; empty
+ * when it cannot be read. */
+void td_read_all(const char *path, char *buf, size_t cap);
+
+/* Run the shell command line cmd with stdin from /dev/null, stdout and
+ * stderr captured into out / err (through files in dir), under
+ * timeout(1) when timeout_s > 0 (a hang then exits 124). Returns the exit
+ * status, or -1 when the command did not exit normally. */
+int td_run_cmd(const char *dir, const char *cmd, unsigned timeout_s, char *out, size_t out_cap, char *err,
+               size_t err_cap);
+
 #endif
