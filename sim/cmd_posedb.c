@@ -20,7 +20,7 @@
 #define PDB_MAX_SOURCES 256
 #define PDB_MAX_SEEDS 1024
 
-typedef enum { SRC_SYNTH = 0, SRC_BVH = 1, SRC_JOINTS = 2, SRC_DB = 3 } src_kind_t;
+typedef enum { SRC_SYNTH = 0, SRC_BVH = 1, SRC_JOINTS = 2, SRC_DB = 3, SRC_LIMITS = 4, SRC_GAIT = 5 } src_kind_t;
 
 typedef struct {
     src_kind_t kind;
@@ -40,6 +40,9 @@ static void usage_build(FILE *f)
             "  --from-bvh FILE.bvh              a BVH capture retargeted onto the (human) model\n"
             "  --from-joints JOINTS.csv         a joint CSV (truth, or `track --joints`), model fitted per row\n"
             "  --from-db DB.skdb                every pose of another database of the model (merge)\n"
+            "  --from-limits N                  any model: N random poses within its joint limits, per seed\n"
+            "  --from-gait G[,G...]             any quadruped model: a generic gait (walk, trot, bound, stand)\n"
+            "                                   from segment roles and limb levels, per seed (--seconds, --rate)\n"
             "  --drop-s A:B                     leave out seconds [A, B) of the source before it (repeatable)\n"
             "--thin DEG: a pose whose every segment rotation is within DEG of a kept pose (and root\n"
             "height within 0.25*DEG(rad) model heights) is a near-duplicate and left out (default 4; 0 keeps all).\n");
@@ -122,12 +125,18 @@ static int pdb_cmd_build(int argc, char **argv)
             n_seeds = parse_seeds(v, seeds, PDB_MAX_SEEDS);
             if (n_seeds < 0) { cli_error("posedb build: bad --seeds '%s' (A-B or A,B,...)", v); return 2; }
         } else if (!strcmp(a, "--from-synth") || !strcmp(a, "--from-bvh") || !strcmp(a, "--from-joints") ||
-                   !strcmp(a, "--from-db")) {
+                   !strcmp(a, "--from-db") || !strcmp(a, "--from-limits") || !strcmp(a, "--from-gait")) {
             NEEDV;
             if (n_src >= PDB_MAX_SOURCES) { cli_error("posedb build: more than %d sources", PDB_MAX_SOURCES); return 2; }
             memset(&src[n_src], 0, sizeof src[n_src]);
             src[n_src].kind = !strcmp(a, "--from-synth") ? SRC_SYNTH : !strcmp(a, "--from-bvh") ? SRC_BVH :
-                              !strcmp(a, "--from-joints") ? SRC_JOINTS : SRC_DB;
+                              !strcmp(a, "--from-joints") ? SRC_JOINTS : !strcmp(a, "--from-db") ? SRC_DB :
+                              !strcmp(a, "--from-limits") ? SRC_LIMITS : SRC_GAIT;
+            if (src[n_src].kind == SRC_LIMITS) {
+                char *e;
+                long nl = strtol(v, &e, 10);
+                if (*e || nl < 1 || nl > 10000000L) { cli_error("posedb build: bad --from-limits '%s' (poses per seed, 1..10000000)", v); return 2; }
+            }
             src[n_src].arg = v;
             n_src++;
         } else if (!strcmp(a, "--drop-s")) {
@@ -152,7 +161,7 @@ static int pdb_cmd_build(int argc, char **argv)
         return 2;
     }
     if (n_src == 0) {
-        cli_error("posedb build: no source (--from-synth, --from-bvh or --from-joints; try --help)");
+        cli_error("posedb build: no source (--from-synth, --from-bvh, --from-joints, --from-db, --from-limits or --from-gait; try --help)");
         return 2;
     }
     if (model_load_any(model_name, &model, err, sizeof err) != 0) {
@@ -186,6 +195,27 @@ static int pdb_cmd_build(int argc, char **argv)
                 pdbb_free(&b);
                 return 1;
             }
+        } else if (src[i].kind == SRC_LIMITS) {
+            for (k = 0; k < n_seeds; k++) {
+                if (pdbb_add_limits(&b, strtol(src[i].arg, NULL, 10), (uint64_t)seeds[k], err, sizeof err) != 0) {
+                    cli_error("posedb build: --from-limits: %s", err);
+                    pdbb_free(&b);
+                    return 1;
+                }
+            }
+        } else if (src[i].kind == SRC_GAIT) {
+            char list[512];
+            char *save = NULL, *tok;
+            snprintf(list, sizeof list, "%s", src[i].arg);
+            for (tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+                for (k = 0; k < n_seeds; k++) {
+                    if (pdbb_add_gait(&b, tok, (uint64_t)seeds[k], seconds, rate, err, sizeof err) != 0) {
+                        cli_error("posedb build: --from-gait %s: %s", tok, err);
+                        pdbb_free(&b);
+                        return 1;
+                    }
+                }
+            }
         } else if (src[i].kind == SRC_DB) {
             if (pdbb_add_db(&b, src[i].arg, err, sizeof err) != 0) {
                 cli_error("%s", err);
@@ -201,7 +231,8 @@ static int pdb_cmd_build(int argc, char **argv)
         }
         if (!quiet) {
             fprintf(stderr, "posedb: %s %s: %ld poses offered, %ld kept (total %ld)\n",
-                    src[i].kind == SRC_SYNTH ? "synth" : src[i].kind == SRC_BVH ? "bvh" : src[i].kind == SRC_DB ? "db" : "joints", src[i].arg,
+                    src[i].kind == SRC_SYNTH ? "synth" : src[i].kind == SRC_BVH ? "bvh" : src[i].kind == SRC_DB ? "db" :
+                    src[i].kind == SRC_LIMITS ? "limits" : src[i].kind == SRC_GAIT ? "gait" : "joints", src[i].arg,
                     b.offered - off, b.n - before, b.n);
         }
     }

@@ -54,6 +54,16 @@ int pdbb_add_bvh(pdbb_t *b, const char *model_arg, const char *path, double rate
 /* A joint CSV: the model fitted to every row (rows with too few joints skipped). */
 int pdbb_add_joints(pdbb_t *b, const char *path, const pdbb_drop_t *drop, char *err, size_t errlen);
 
+/* Any model: n random poses within the joint limits (each component uniform
+ * in [f lo, f hi] with one f in [0.1, 1] per pose, free components as
+ * +-0.5 rad, the root tilted by at most 0.35 rad), feet on the floor. */
+int pdbb_add_limits(pdbb_t *b, long n, uint64_t seed, char *err, size_t errlen);
+/* Any quadruped model: a generic gait ("walk", "trot", "bound", "stand")
+ * from segment roles, sides and limb levels (docs/posedb.md), one pose a
+ * frame over seconds at rate_hz (<= 0: 100 Hz), clamped into the limits. */
+int pdbb_add_gait(pdbb_t *b, const char *kind, uint64_t seed, double seconds, double rate_hz, char *err,
+                  size_t errlen);
+
 /* Every pose of another database of the same model (merging). */
 int pdbb_add_db(pdbb_t *b, const char *path, char *err, size_t errlen);
 

@@ -419,6 +419,59 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_LOCAL 32U             /* hypotheses refined by the local search */
 #define PDB_LOCAL_LEVELS 4U       /* step halvings of the local search */
 #define PDB_LOCAL_ITERS 4U        /* sweeps per step size */
+#define PDB_LEN_REF_M 0.70f       /* the metric constants are for a body of at least this extent */
+#define PDB_MIN_EXTENT_M 0.05f    /* smallest vertical extent of a cloud */
+#define PDB_SIG_FLOOR_M 0.01f     /* smallest sigma of the likelihood */
+#define PDB_HUBER_M 0.03f         /* Huber width of the ICP */
+#define PDB_FIT_CAP_M 0.10f       /* residual cap per point of the fit score (as sk_init_fit.c) */
+#define PDB_FIT_EMPTY_M2 0.0004f  /* fit score of all segments empty (as sk_init_fit.c) */
+
+/* Length scale of the start [skeltrack]: the largest extent of the
+ * model's rest pose (a biped's stature, a quadruped's length) over
+ * PDB_LEN_REF_M, at most 1: 1 for the human and the sheep (every length
+ * constant as measured), 0.13 for a mouse of 90 mm, so the metric constants
+ * (sigma floor, ICP Huber width, local search steps, the window gate, the
+ * fit cap, the acceptance RMS) shrink with the animal. Into w->len_scale;
+ * uses t->frames. */
+static void pdb_set_len(sk_tracker_t *t)
+{
+    const sk_model_t *m = t->model_ref;
+    float lo[3] = {1.0e9f, 1.0e9f, 1.0e9f};
+    float hi[3] = {-1.0e9f, -1.0e9f, -1.0e9f};
+    float ext = 0.0f;
+    uint32_t s;
+    uint32_t k;
+    sk_pose_rest(m, &t->iw.pose);
+    (void)sk_fk(m, &t->iw.pose, &t->frames);
+    for (s = 0U; s < m->n_segments; s++) {
+        sk_vec3_t e[2];
+        uint32_t q;
+        sk_frames_bone(m, &t->frames, s, &e[0], &e[1]);
+        for (q = 0U; q < 2U; q++) {
+            float v[3];
+            v[0] = e[q].x;
+            v[1] = e[q].y;
+            v[2] = e[q].z;
+            for (k = 0U; k < 3U; k++) {
+                lo[k] = (v[k] < lo[k]) ? v[k] : lo[k];
+                hi[k] = (v[k] > hi[k]) ? v[k] : hi[k];
+            }
+        }
+    }
+    for (k = 0U; k < 3U; k++) {
+        ext = ((hi[k] - lo[k]) > ext) ? (hi[k] - lo[k]) : ext;
+    }
+    t->pdb.len_scale = 1.0f;
+    if (ext < PDB_LEN_REF_M) {
+        float rel = ext / PDB_LEN_REF_M;
+        t->pdb.len_scale = (rel > 0.01f) ? rel : 0.01f;
+    }
+}
+
+static float pdb_len(const sk_posedb_work_t *w)
+{
+    return w->len_scale;
+}
 
 typedef struct {
     sk_vec3_t c;      /* centroid */
@@ -562,10 +615,10 @@ static void pose_shape(sk_tracker_t *t, sk_vec3_t root, pdb_shape_t *sh)
 }
 
 /* Likelihood constants of the bones for a subject scale k (unit-scale units). */
-static void bones_scale(sk_posedb_work_t *w, uint32_t ns, float k)
+static void bones_scale(sk_posedb_work_t *w, uint32_t ns, float k, float len)
 {
     uint32_t s;
-    float floor_sig = 0.01f / k; /* k >= PDB_H_MIN */
+    float floor_sig = (PDB_SIG_FLOOR_M * len) / k; /* k >= PDB_H_MIN */
     for (s = 0U; s < ns; s++) {
         float sig = (0.5f * w->srad[s]) + floor_sig;
         float reach = w->srad[s] + (PDB_REACH_K * sig);
@@ -731,10 +784,14 @@ static uint32_t placement_score(sk_tracker_t *t, const pdb_cloud_t *c, float k, 
         }
     }
     if (r == PDB_SCORED) {
+        /* of the segments that can get a point: a cloud of fewer points than
+         * segments (a mouse: 11 markers, unmarked fore legs) occupies at most
+         * as many segments as it has points */
+        uint32_t can = (w->n_pts < ns) ? w->n_pts : ns;
         for (s = 0U; s < ns; s++) {
             occupied += w->occ[s];
         }
-        if ((float)occupied < (PDB_MIN_OCCUPIED * (float)ns)) {
+        if ((float)occupied < (PDB_MIN_OCCUPIED * (float)can)) {
             r = PDB_PRUNED_OCC;
         }
     }
@@ -822,7 +879,7 @@ static void place_pose(sk_tracker_t *t, const pdb_cloud_t *c, uint32_t i)
             if ((c->ratio < PDB_ANISO) || (sh.ratio < PDB_ANISO)) {
                 nh = PDB_MAX_HEADINGS;
             }
-            bones_scale(w, ref->n_segments, k);
+            bones_scale(w, ref->n_segments, k, pdb_len(w));
             for (h = 0U; (h < nh) && (h < PDB_MAX_HEADINGS); h++) {
                 float yaw = wrap_pi(base + off[h]);
                 offer_placement(t, c, i, k, yaw, canonical_root(c, &sh, k, yaw));
@@ -841,6 +898,7 @@ static void hyp_local(sk_tracker_t *t, const pdb_cloud_t *c, sk_posedb_hyp_t *hy
     static const float step0[5] = {0.20f, 0.04f, 0.06f, 0.06f, 0.04f}; /* rad, relative, m, m, m */
     const sk_model_t *ref = t->model_ref;
     sk_posedb_work_t *w = &t->pdb;
+    float len = pdb_len(w);
     pdb_shape_t sh;
     if (pose_prepare(t, hy->pose, &sh)) {
         float x[5];
@@ -858,7 +916,7 @@ static void hyp_local(sk_tracker_t *t, const pdb_cloud_t *c, sk_posedb_hyp_t *hy
         x[4] = hy->root_m.z - r0.z;
         best = hy->score;
         for (q = 0U; q < 5U; q++) {
-            step[q] = step0[q];
+            step[q] = (q >= 2U) ? (step0[q] * len) : step0[q];
         }
         for (lvl = 0U; lvl < PDB_LOCAL_LEVELS; lvl++) {
             for (it = 0U; it < PDB_LOCAL_ITERS; it++) {
@@ -883,7 +941,7 @@ static void hyp_local(sk_tracker_t *t, const pdb_cloud_t *c, sk_posedb_hyp_t *hy
                         float u = (y[1] - k0) / (PDB_SCALE_SIGMA * k0);
                         float pen = 0.5f * u * u;
                         root = sk_vec3_add(root, sk_vec3(y[2], y[3], y[4]));
-                        bones_scale(w, ref->n_segments, y[1]);
+                        bones_scale(w, ref->n_segments, y[1], pdb_len(w));
                         if ((placement_score(t, c, y[1], y[0], root, best + pen, &sc) != PDB_PRUNED_BOUND) &&
                             ((sc - pen) > best)) {
                             best = sc - pen;
@@ -935,14 +993,64 @@ static float pose_dev2(const sk_model_t *m, const sk_pose_t *a, const sk_pose_t 
     return d;
 }
 
+/* sk_init_fit_score with its metric constants at the start's length scale
+ * (the same numbers for bodies of PDB_LEN_REF_M and taller): mean squared
+ * distance of each valid point from the skin of its best segment (capped),
+ * plus a term for segments no point lies on; *rms_out the RMS distance.
+ * Updates t->frames. */
+static float pdb_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
+{
+    float len = pdb_len(&t->pdb);
+    float cap = PDB_FIT_CAP_M * len;
+    float sum = 0.0f;
+    float score;
+    uint32_t n = 0U;
+    uint32_t occupied = 0U;
+    uint32_t j;
+    uint8_t occ[SK_MAX_SEGMENTS];
+    (void)sk_fk(&t->model, pose, &t->frames);
+    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
+        occ[j] = 0U;
+    }
+    for (j = 0U; j < t->n_valid; j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            sk_vec3_t a;
+            sk_vec3_t b;
+            float lik;
+            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            float e;
+            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
+            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
+            e = (e < cap) ? e : cap;
+            sum += e * e;
+            n++;
+            occ[s] = 1U;
+        }
+    }
+    for (j = 0U; (j < t->model.n_segments) && (j < SK_MAX_SEGMENTS); j++) {
+        occupied += occ[j];
+    }
+    if (n == 0U) {
+        *rms_out = cap;
+        score = 1.0e9f;
+    } else {
+        uint32_t empty = t->model.n_segments - occupied;
+        float mean = sum / (float)n;
+        *rms_out = sqrtf(mean);
+        score = mean + (((PDB_FIT_EMPTY_M2 * len * len) * (float)empty) / (float)t->model.n_segments);
+    }
+    return score;
+}
+
 /* ICP fit of t->model at *pose to the valid points (as the standing start); returns the fit score. */
 static float pdb_icp(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
 {
     sk_solve_params_t sp = t->params.solve;
     uint32_t it;
     uint32_t j;
+    float len = pdb_len(&t->pdb);
     sp.max_iter = 5U;
-    sp.huber_m = 0.03f;
+    sp.huber_m = PDB_HUBER_M * len;
     /* held weakly to the database pose (t->pdb.prior, set by the caller):
      * directions the markers do not see (a trunk sliding along its axis
      * while the knees bend) stay as the database pose has them */
@@ -969,7 +1077,7 @@ static float pdb_icp(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rm
     }
     /* a fit that had to leave its database pose far behind (a body turned
      * round whose free feet and knees flipped back) is less plausible */
-    return sk_init_fit_score(t, pose, rms_out) + (PDB_PRIOR_W * pose_dev2(&t->model, &t->pdb.prior, pose));
+    return pdb_fit_score(t, pose, rms_out) + ((PDB_PRIOR_W * len * len) * pose_dev2(&t->model, &t->pdb.prior, pose));
 }
 
 /* Limb chains: a segment whose parent is a trunk segment and which is not
@@ -1015,7 +1123,7 @@ static void bones_world(sk_tracker_t *t)
         w->sinv[s] = inv_len2(l2);
         w->srad[s] = m->seg[s].radius_m;
     }
-    bones_scale(w, m->n_segments, 1.0f);
+    bones_scale(w, m->n_segments, 1.0f, pdb_len(&t->pdb));
 }
 
 /* Log-likelihood of point p on bone s of the work area. */
@@ -1311,7 +1419,7 @@ static sk_status_t pdb_search(sk_tracker_t *t, pdb_cloud_t *c)
     }
     if (st == SK_OK) {
         uint32_t n_pts = cloud_prepare(t, c);
-        if ((n_pts < PDB_MIN_POINTS) || !((c->top_z - c->floor_z) > 0.05f)) {
+        if ((n_pts < PDB_MIN_POINTS) || !((c->top_z - c->floor_z) > (PDB_MIN_EXTENT_M * pdb_len(&t->pdb)))) {
             st = SK_E_CANNOT_INIT;
         }
     }
@@ -1384,7 +1492,7 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
         st = SK_E_CANNOT_INIT;
     }
     /* a poor fit: its limbs from other database poses, then ICP again */
-    if ((st == SK_OK) && (best_rms > PDB_RECOMB_RMS)) {
+    if ((st == SK_OK) && (best_rms > (PDB_RECOMB_RMS * pdb_len(&t->pdb)))) {
         t->model = t->iw.best_model;
         t->iw.pose = t->iw.best_pose;
         w->prior = w->best_prior;
@@ -1431,7 +1539,7 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
     }
     w->stats.best_rms_m = best_rms;
     t->iw.best_rms_m = best_rms;
-    if ((st == SK_OK) && !(best_rms <= t->params.init_max_rms_m)) {
+    if ((st == SK_OK) && !(best_rms <= (t->params.init_max_rms_m * pdb_len(&t->pdb)))) {
         st = SK_E_CANNOT_INIT;
     }
     return st;
@@ -1463,7 +1571,8 @@ static float win_track(sk_tracker_t *t, uint32_t k, sk_pose_t *pose_out)
 {
     sk_posedb_work_t *w = &t->pdb;
     sk_solve_params_t sp = t->params.solve;
-    const float gate2 = PDB_WIN_GATE_M * PDB_WIN_GATE_M;
+    const float gate = PDB_WIN_GATE_M * pdb_len(&t->pdb);
+    const float gate2 = gate * gate;
     float lambda = 1.0e9f;
     float sum = 0.0f;
     uint32_t n_mk = 0U;
@@ -1555,7 +1664,7 @@ static sk_status_t pdb_window(sk_tracker_t *t, sk_pose_t *pose, uint32_t win)
         uint32_t best_k = 0U;
         uint32_t k;
         for (k = 0U; k < w->n_cand; k++) {
-            if (w->cand_rms[k] <= t->params.init_max_rms_m) {
+            if (w->cand_rms[k] <= (t->params.init_max_rms_m * pdb_len(&t->pdb))) {
                 /* lambda measures how consistently the candidate's markers move;
                  * a subject that stands still gives every candidate ~0, so the
                  * first frame's fit score is added (both m^2) */
@@ -1603,6 +1712,7 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose)
 {
     sk_status_t st;
     uint32_t win = t->params.init_window;
+    pdb_set_len(t);
     if (win > 1U) {
         st = pdb_window(t, pose, (win < SK_INIT_WINDOW) ? win : SK_INIT_WINDOW);
     } else {

@@ -222,6 +222,39 @@ static void test_track_posedb(void **state)
     }
 }
 
+/* Any model: poses within the joint limits and a generic quadruped gait
+ * (docs/posedb.md section 2) for the mouse model file; the gait refuses a
+ * biped and an unknown gait, in one line. */
+static void test_build_any_model(void **state)
+{
+    char args[2000];
+    (void)state;
+    snprintf(args, sizeof args,
+             "posedb build --model models/mouse.model --from-limits 200 --seeds 601 --thin 0 --out '%s/ml.skdb'",
+             td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("poses"), 200);
+    snprintf(args, sizeof args,
+             "posedb build --model models/mouse.model --from-gait walk,trot,bound,stand --seeds 601-602 --seconds 2 "
+             "--out '%s/mg.skdb'",
+             td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)(field("poses") + field("thinned")), 1600); /* 4 gaits x 2 seeds x 2 s x 100 Hz */
+    assert_true(field("poses") > 50.0);
+    snprintf(args, sizeof args, "posedb info '%s/mg.skdb' --model models/mouse.model", td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_non_null(strstr(out_buf, "\nmodel: mouse\n"));
+    assert_non_null(strstr(out_buf, "\nchecksums: ok\n"));
+    snprintf(args, sizeof args, "posedb build --model human --from-gait walk --out '%s/x.skdb'", td_tmpdir());
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "quadruped"));
+    snprintf(args, sizeof args, "posedb build --model models/mouse.model --from-gait gallop --out '%s/x.skdb'", td_tmpdir());
+    assert_int_equal(run(args), 1);
+    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(run("posedb build --model human --from-limits 0 --out x.skdb"), 2);
+}
+
 static void test_evalinit_posedb(void **state)
 {
     char args[3000];
@@ -262,6 +295,7 @@ int main(void)
         cmocka_unit_test(test_info_refuses),
         cmocka_unit_test(test_track_posedb),
         cmocka_unit_test(test_evalinit_posedb),
+        cmocka_unit_test(test_build_any_model),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

@@ -89,6 +89,7 @@ typedef struct {
 /* Work area of the pose-database start inside sk_tracker_t. */
 typedef struct {
     sk_posedb_t db;
+    float len_scale;                 /* the start's length scale (1 for bodies of 0.7 m and larger) */
     uint32_t n_hyp;
     sk_posedb_hyp_t hyp[SK_MAX_HYPOTHESES]; /* the best placements, best first after the search */
     sk_posedb_stats_t stats;
