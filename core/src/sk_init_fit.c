@@ -10,6 +10,8 @@
 /* Residual cap per point in the score: a point further off the skin than
  * this counts as this much (clutter must not dominate the choice). */
 #define FIT_ERR_CAP_M 0.10f
+/* Score of a model none of whose segments gets a point. */
+#define FIT_EMPTY_M2 0.0004f
 
 sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
 {
@@ -30,6 +32,12 @@ sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t
 
 float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
 {
+    return sk_init_fit_score_at(t, pose, 1.0f, rms_out);
+}
+
+float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, float *rms_out)
+{
+    float cap = FIT_ERR_CAP_M * len;
     float sum = 0.0f;
     float score;
     uint32_t n = 0U;
@@ -49,7 +57,7 @@ float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
             float e;
             sk_frames_bone(&t->model, &t->frames, s, &a, &b);
             e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
-            e = (e < FIT_ERR_CAP_M) ? e : FIT_ERR_CAP_M;
+            e = (e < cap) ? e : cap;
             sum += e * e;
             n++;
             occ[s] = 1U;
@@ -59,14 +67,44 @@ float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
         occupied += occ[j];
     }
     if (n == 0U) {
-        *rms_out = FIT_ERR_CAP_M;
+        *rms_out = cap;
         score = 1.0e9f;
     } else {
         uint32_t empty = t->model.n_segments - occupied;
         float mean = sum / (float)n;
         *rms_out = sqrtf(mean);
         /* empty segments mean the model does not cover the cloud */
-        score = mean + ((0.0004f * (float)empty) / (float)t->model.n_segments);
+        score = mean + (((FIT_EMPTY_M2 * len * len) * (float)empty) / (float)t->model.n_segments);
     }
     return score;
+}
+
+void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const sk_pose_t *prior)
+{
+    sk_solve_params_t sp = t->params.solve;
+    uint32_t it;
+    uint32_t j;
+    sp.max_iter = 5U;
+    sp.huber_m = c->huber_m;
+    for (it = 0U; (it < c->iters) && (it < SK_INIT_ICP_MAX_ITERS); it++) {
+        uint32_t n_tg = 0U;
+        (void)sk_fk(&t->model, pose, &t->frames);
+        for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
+            if (t->obs_state[j] == SK_OBS_VALID) {
+                float lik;
+                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+                if (lik >= c->lik_use) {
+                    t->tg[n_tg].segment = s;
+                    t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);
+                    t->tg[n_tg].target_m = t->obs[j];
+                    t->tg[n_tg].weight = 1.0f;
+                    n_tg++;
+                }
+            }
+        }
+        if (n_tg < c->min_points) {
+            break;
+        }
+        (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, prior, pose, &t->sw, NULL);
+    }
 }

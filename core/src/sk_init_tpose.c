@@ -20,39 +20,19 @@
 #include "sk_mathf.h"
 
 #define TP_ICP_ITERS 6U
-#define TP_ICP_MAX_ITERS 20U
+#define TP_ICP_MAX_ITERS SK_INIT_ICP_MAX_ITERS
 #define TP_MIN_POINTS 8U
 #define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
 
 /* ICP fit of t->model at *pose to the valid points; returns the score. */
 static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
 {
-    sk_solve_params_t sp = t->params.solve;
-    uint32_t it;
-    uint32_t j;
-    sp.max_iter = 5U;
-    sp.huber_m = 0.03f;
-    for (it = 0U; (it < iters) && (it < TP_ICP_MAX_ITERS); it++) {
-        uint32_t n_tg = 0U;
-        (void)sk_fk(&t->model, pose, &t->frames);
-        for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
-            if (t->obs_state[j] == SK_OBS_VALID) {
-                float lik;
-                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-                if (lik >= TP_LIK_USE) {
-                    t->tg[n_tg].segment = s;
-                    t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);
-                    t->tg[n_tg].target_m = t->obs[j];
-                    t->tg[n_tg].weight = 1.0f;
-                    n_tg++;
-                }
-            }
-        }
-        if (n_tg < TP_MIN_POINTS) {
-            break;
-        }
-        (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, NULL, pose, &t->sw, NULL);
-    }
+    sk_init_icp_t c;
+    c.iters = iters;
+    c.min_points = TP_MIN_POINTS;
+    c.lik_use = TP_LIK_USE;
+    c.huber_m = 0.03f;
+    sk_init_icp(t, pose, &c, NULL);
     return sk_init_fit_score(t, pose, rms_out);
 }
 

@@ -58,6 +58,23 @@ sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t
  * segments no point lies on; *rms_out gets the RMS distance. Updates
  * t->frames. */
 float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out);
+/* The same with its distances (the residual cap, the empty-segment term)
+ * scaled by len, for bodies smaller than a person or a sheep. */
+float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, float *rms_out);
+
+/* The ICP of the model-fitting starts: c->iters rounds (at most
+ * SK_INIT_ICP_MAX_ITERS) of attaching every valid point at least c->lik_use
+ * likely to its most likely segment's closest skin point and solving (5 LM
+ * iterations, Huber c->huber_m, prior when not NULL); stops when fewer than
+ * c->min_points attach. */
+#define SK_INIT_ICP_MAX_ITERS 20U
+typedef struct {
+    uint32_t iters;
+    uint32_t min_points;
+    float lik_use;
+    float huber_m;
+} sk_init_icp_t;
+void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const sk_pose_t *prior);
 
 /* sk_tracker.c: fit targets to the pose with the tracker's solver. */
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,

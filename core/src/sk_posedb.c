@@ -423,8 +423,6 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_MIN_EXTENT_M 0.05f    /* smallest vertical extent of a cloud */
 #define PDB_SIG_FLOOR_M 0.01f     /* smallest sigma of the likelihood */
 #define PDB_HUBER_M 0.03f         /* Huber width of the ICP */
-#define PDB_FIT_CAP_M 0.10f       /* residual cap per point of the fit score (as sk_init_fit.c) */
-#define PDB_FIT_EMPTY_M2 0.0004f  /* fit score of all segments empty (as sk_init_fit.c) */
 
 /* Length scale of the start [skeltrack]: the largest extent of the
  * model's rest pose (a biped's stature, a quadruped's length) over
@@ -993,91 +991,23 @@ static float pose_dev2(const sk_model_t *m, const sk_pose_t *a, const sk_pose_t 
     return d;
 }
 
-/* sk_init_fit_score with its metric constants at the start's length scale
- * (the same numbers for bodies of PDB_LEN_REF_M and taller): mean squared
- * distance of each valid point from the skin of its best segment (capped),
- * plus a term for segments no point lies on; *rms_out the RMS distance.
- * Updates t->frames. */
-static float pdb_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
-{
-    float len = pdb_len(&t->pdb);
-    float cap = PDB_FIT_CAP_M * len;
-    float sum = 0.0f;
-    float score;
-    uint32_t n = 0U;
-    uint32_t occupied = 0U;
-    uint32_t j;
-    uint8_t occ[SK_MAX_SEGMENTS];
-    (void)sk_fk(&t->model, pose, &t->frames);
-    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
-        occ[j] = 0U;
-    }
-    for (j = 0U; j < t->n_valid; j++) {
-        if (t->obs_state[j] == SK_OBS_VALID) {
-            sk_vec3_t a;
-            sk_vec3_t b;
-            float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-            float e;
-            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
-            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
-            e = (e < cap) ? e : cap;
-            sum += e * e;
-            n++;
-            occ[s] = 1U;
-        }
-    }
-    for (j = 0U; (j < t->model.n_segments) && (j < SK_MAX_SEGMENTS); j++) {
-        occupied += occ[j];
-    }
-    if (n == 0U) {
-        *rms_out = cap;
-        score = 1.0e9f;
-    } else {
-        uint32_t empty = t->model.n_segments - occupied;
-        float mean = sum / (float)n;
-        *rms_out = sqrtf(mean);
-        score = mean + (((PDB_FIT_EMPTY_M2 * len * len) * (float)empty) / (float)t->model.n_segments);
-    }
-    return score;
-}
-
 /* ICP fit of t->model at *pose to the valid points (as the standing start); returns the fit score. */
 static float pdb_icp(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
 {
-    sk_solve_params_t sp = t->params.solve;
-    uint32_t it;
-    uint32_t j;
+    sk_init_icp_t c;
     float len = pdb_len(&t->pdb);
-    sp.max_iter = 5U;
-    sp.huber_m = PDB_HUBER_M * len;
+    c.iters = (iters < PDB_ICP_MAX_ITERS) ? iters : PDB_ICP_MAX_ITERS;
+    c.min_points = PDB_MIN_POINTS;
+    c.lik_use = PDB_LIK_USE;
+    c.huber_m = PDB_HUBER_M * len;
     /* held weakly to the database pose (t->pdb.prior, set by the caller):
      * directions the markers do not see (a trunk sliding along its axis
      * while the knees bend) stay as the database pose has them */
-    for (it = 0U; (it < iters) && (it < PDB_ICP_MAX_ITERS); it++) {
-        uint32_t n_tg = 0U;
-        (void)sk_fk(&t->model, pose, &t->frames);
-        for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
-            if (t->obs_state[j] == SK_OBS_VALID) {
-                float lik;
-                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-                if (lik >= PDB_LIK_USE) {
-                    t->tg[n_tg].segment = s;
-                    t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);
-                    t->tg[n_tg].target_m = t->obs[j];
-                    t->tg[n_tg].weight = 1.0f;
-                    n_tg++;
-                }
-            }
-        }
-        if (n_tg < PDB_MIN_POINTS) {
-            break;
-        }
-        (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, &t->pdb.prior, pose, &t->sw, NULL);
-    }
+    sk_init_icp(t, pose, &c, &t->pdb.prior);
     /* a fit that had to leave its database pose far behind (a body turned
      * round whose free feet and knees flipped back) is less plausible */
-    return pdb_fit_score(t, pose, rms_out) + ((PDB_PRIOR_W * len * len) * pose_dev2(&t->model, &t->pdb.prior, pose));
+    return sk_init_fit_score_at(t, pose, len, rms_out) +
+           ((PDB_PRIOR_W * len * len) * pose_dev2(&t->model, &t->pdb.prior, pose));
 }
 
 /* Limb chains: a segment whose parent is a trunk segment and which is not
