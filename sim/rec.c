@@ -291,6 +291,8 @@ int rec_write_any(const char *path, const rec_t *r, char *err, size_t errlen)
 /* ---- up axis ------------------------------------------------------------ */
 
 #define UP_MAX_FRAMES 600
+/* how much better (score) another axis must be than +z to be taken */
+#define UP_Z_MARGIN 0.05
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -400,7 +402,7 @@ int rec_detect_up(const rec_t *r, int *sign)
     {
         /* Body size: the largest typical per-frame extent. */
         double L = ext[0] > ext[1] ? ext[0] : ext[1];
-        double best = 0.0;
+        double best = 0.0, zplus = 1e9;
         int have = 0;
         L = L > ext[2] ? L : ext[2];
         if (!(L > 1e-4)) {
@@ -426,6 +428,9 @@ int rec_detect_up(const rec_t *r, int *sign)
                     fprintf(stderr, "  %c%c ext=%.3f wander=%.3f origin=%.3f flat=%.3f score=%.3f (wm=%.3f)\n",
                             s > 0 ? '+' : '-', "xyz"[a], ext[a], floor_wander, origin, flat, score, wm[a]);
                 }
+                if (a == 2 && s > 0) {
+                    zplus = score;
+                }
                 if (!have || score < best) {
                     have = 1;
                     best = score;
@@ -434,6 +439,16 @@ int rec_detect_up(const rec_t *r, int *sign)
                         *sign = s;
                     }
                 }
+            }
+        }
+        /* +z, the usual calibration convention, unless another axis is
+         * clearly better: a standing animal barely moves, so its floor end
+         * hardly wanders on any axis and the rest of the score is close
+         * (a head-up sheep scored -x 0.063 against +z 0.096) */
+        if (result != 2 && zplus <= best + UP_Z_MARGIN) {
+            result = 2;
+            if (sign != NULL) {
+                *sign = 1;
             }
         }
     }

@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "rec.h"
+#include "synth.h"
 #include "test_data.h"
 
 static void test_alloc_free(void **state)
@@ -212,6 +213,27 @@ static void test_detect_synthetic(void **state)
     }
 }
 
+/* A standing, head-up sheep hardly moves: no axis's floor end wanders, and
+ * -x (its rear) once won over +z; the +z preference keeps it upright. (The
+ * same animal turned onto another axis is then not told apart either: a
+ * near-static subject falls back to +z, docs/up-axis.md.) */
+static void test_detect_standing_sheep(void **state)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    int sign = 0;
+    (void)state;
+    synth_params_default(&p, "sheep");
+    snprintf(p.motion, sizeof p.motion, "headup");
+    p.seconds = 8.0;
+    p.seed = 602;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    assert_int_equal(rec_detect_up(&r.rec, &sign), 2);
+    assert_int_equal(sign, 1);
+    synth_result_free(&r);
+}
+
 static void test_detect_too_little(void **state)
 {
     rec_t r;
@@ -399,6 +421,7 @@ int main(void)
         cmocka_unit_test(test_make_z_up_rotation),
         cmocka_unit_test(test_make_z_up_keeps_gaps),
         cmocka_unit_test(test_detect_real),
+        cmocka_unit_test(test_detect_standing_sheep),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
