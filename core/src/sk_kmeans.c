@@ -1,8 +1,8 @@
 /*
  * sk_kmeans.c - bounded, deterministic k-means (Lloyd) with farthest-point
- * seeding and per-axis distance weights; see sk_kmeans.h. Used by the
- * quadruped start (sk_init_kmeans.c) to find the legs and a low head among
- * the points below the centre of mass (paper IV-B).
+ * seeding (or caller-given seeds) and per-axis distance weights; see
+ * sk_kmeans.h. Used by the quadruped start (sk_init_kmeans.c) to find the
+ * legs and a low head among the points below the centre of mass (paper IV-B).
  */
 #include "skeltrack/sk_kmeans.h"
 
@@ -148,6 +148,42 @@ static void update_centres(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3
     }
 }
 
+/* Lloyd's iteration from the centres in res (checked input). */
+static sk_status_t lloyd(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w, uint32_t max_iter,
+                         uint8_t *assign, sk_kmeans_result_t *res)
+{
+    sk_status_t st = SK_OK;
+    uint32_t it;
+    bool stable = false;
+    res->k = k;
+    res->iterations = 0U;
+    (void)assign_points(pts, n, k, w, assign, res, true);
+    for (it = 0U; (it < max_iter) && (it < SK_KMEANS_MAX_ITER) && !stable; it++) {
+        update_centres(pts, n, k, w, assign, res);
+        stable = (assign_points(pts, n, k, w, assign, res, false) == 0U);
+        res->iterations = it + 1U;
+    }
+    /* centres and counts consistent with the final assignment */
+    update_centres(pts, n, k, w, assign, res);
+    if (!stable) {
+        st = SK_E_NOCONV;
+    }
+    return st;
+}
+
+static sk_status_t points_ok(const sk_vec3_t *pts, uint32_t n)
+{
+    sk_status_t st = SK_OK;
+    uint32_t i;
+    for (i = 0U; (i < n) && (st == SK_OK); i++) {
+        if (!sk_vec3_isfinite(pts[i]) || !(fabsf(pts[i].x) < 1.0e4f) || !(fabsf(pts[i].y) < 1.0e4f) ||
+            !(fabsf(pts[i].z) < 1.0e4f)) {
+            st = SK_E_NONFINITE;
+        }
+    }
+    return st;
+}
+
 sk_status_t sk_kmeans(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w, uint32_t max_iter,
                       uint8_t *assign, sk_kmeans_result_t *res)
 {
@@ -155,31 +191,33 @@ sk_status_t sk_kmeans(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w,
     if (!args_ok(pts, n, k, w, max_iter, assign, res)) {
         st = SK_E_ARG;
     } else {
-        uint32_t i;
-        for (i = 0U; (i < n) && (st == SK_OK); i++) {
-            if (!sk_vec3_isfinite(pts[i]) || !(fabsf(pts[i].x) < 1.0e4f) || !(fabsf(pts[i].y) < 1.0e4f) ||
-                !(fabsf(pts[i].z) < 1.0e4f)) {
-                st = SK_E_NONFINITE;
-            }
+        st = points_ok(pts, n);
+    }
+    if (st == SK_OK) {
+        seed_centres(pts, n, k, w, res);
+        st = lloyd(pts, n, k, w, max_iter, assign, res);
+    }
+    return st;
+}
+
+sk_status_t sk_kmeans_seeded(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w, uint32_t max_iter,
+                             const sk_vec3_t *seeds, uint8_t *assign, sk_kmeans_result_t *res)
+{
+    sk_status_t st = SK_OK;
+    if (!args_ok(pts, n, k, w, max_iter, assign, res) || (seeds == NULL)) {
+        st = SK_E_ARG;
+    } else {
+        st = points_ok(pts, n);
+        if (st == SK_OK) {
+            st = points_ok(seeds, k);
         }
     }
     if (st == SK_OK) {
-        uint32_t it;
-        bool stable = false;
-        res->k = k;
-        res->iterations = 0U;
-        seed_centres(pts, n, k, w, res);
-        (void)assign_points(pts, n, k, w, assign, res, true);
-        for (it = 0U; (it < max_iter) && (it < SK_KMEANS_MAX_ITER) && !stable; it++) {
-            update_centres(pts, n, k, w, assign, res);
-            stable = (assign_points(pts, n, k, w, assign, res, false) == 0U);
-            res->iterations = it + 1U;
+        uint32_t c;
+        for (c = 0U; (c < k) && (c < SK_KMEANS_MAX_K); c++) {
+            res->centre[c] = seeds[c];
         }
-        /* centres and counts consistent with the final assignment */
-        update_centres(pts, n, k, w, assign, res);
-        if (!stable) {
-            st = SK_E_NOCONV;
-        }
+        st = lloyd(pts, n, k, w, max_iter, assign, res);
     }
     return st;
 }

@@ -4,8 +4,11 @@
  * the model (two markers per segment on the skin, 1 mm noise), standing,
  * walking-like (legs swung) and grazing (head down), at several headings
  * and places, initializes on its first frame with the four hoof joints near
- * the truth; a lying animal, a cloud of the trunk alone and too few points
- * decline without harm, and the tracker tries again on the next frames.
+ * the truth, also with one leg hidden below the knee, with floor
+ * reflections and a body ghost, and the same way whatever the order of the
+ * points; a lying animal, a cloud of the trunk alone, two legs hidden below
+ * the knee (a partly visible animal) and too few points decline without
+ * harm, and the tracker tries again on the next frames.
  *
  * Tolerance: mean hoof error <= 5 cm per start (the brief's bound and the
  * Table II 5 cm bin).
@@ -24,6 +27,8 @@
 static sk_tracker_t T;
 static sk_result_t R;
 static float XYZ[3 * SK_MAX_OBS];
+/* segments make_cloud leaves out (bit s: segment s hidden) */
+static uint32_t hidden = 0U;
 
 static uint32_t rng = 99U;
 static float urand(void)
@@ -78,6 +83,7 @@ static uint32_t make_cloud(sk_model_t *sc, float h, pose_kind_t kind, float yaw,
     /* the swung legs' hooves are lifted a few cm off the floor, as in a step */
     for (s = 0; s < sc->n_segments; s++) {
         if (only_trunk && sc->seg[s].role != SK_ROLE_TRUNK) continue;
+        if ((hidden >> s) & 1U) continue;
         for (k = 0; k < 2; k++) {
             sk_vec3_t a, b, d, u, v, z;
             float ang = 0.9f * (float)s + 3.1f * (float)k + 0.5f;
@@ -206,11 +212,112 @@ static void test_retry(void **state)
     assert_true(hoof_error(hoof) <= 0.05f);
 }
 
+static uint32_t seg_bit(const char *name)
+{
+    int32_t s = sk_model_find_segment(sk_model_sheep(), name);
+    assert_true(s >= 0);
+    return 1U << (uint32_t)s;
+}
+
+static void start_frame(uint32_t n)
+{
+    sk_frame_t fr;
+    start_tracker();
+    fr.t_us = 1000;
+    fr.n_obs = n;
+    fr.xyz = XYZ;
+    (void)sk_tracker_step(&T, &fr, &R);
+}
+
+/* one leg hidden below the knee (its lower segment and foot): three leg
+ * clusters reach the floor, the start goes on, the hidden hoof from the
+ * model */
+static void test_one_leg_hidden(void **state)
+{
+    sk_model_t sc;
+    sk_vec3_t hoof[4];
+    uint32_t n;
+    (void)state;
+    hidden = seg_bit("rf_lower") | seg_bit("rf_foot");
+    n = make_cloud(&sc, 0.7f, STAND, 0.9f, 0.2f, -0.4f, hoof, 0, 1.0f);
+    hidden = 0U;
+    start_frame(n);
+    assert_true((R.flags & SK_RF_INIT) != 0U);
+    printf("  one leg hidden: hoof error %.3f m\n", hoof_error(hoof));
+    assert_true(hoof_error(hoof) <= 0.05f);
+}
+
+/* two legs hidden below the knee: a partly visible animal, declined */
+static void test_two_legs_hidden(void **state)
+{
+    sk_model_t sc;
+    sk_vec3_t hoof[4];
+    uint32_t n;
+    (void)state;
+    hidden = seg_bit("rf_lower") | seg_bit("rf_foot") | seg_bit("lh_lower") | seg_bit("lh_foot");
+    n = make_cloud(&sc, 0.7f, STAND, 0.9f, 0.2f, -0.4f, hoof, 0, 1.0f);
+    hidden = 0U;
+    decline_case(n);
+}
+
+/* floor reflections next to the feet (z < 1 cm) and a ghost riding the
+ * body do not derail the start */
+static void test_reflections(void **state)
+{
+    sk_model_t sc;
+    sk_vec3_t hoof[4];
+    uint32_t n = make_cloud(&sc, 0.72f, WALK, -1.1f, 0.4f, 0.3f, hoof, 0, 1.0f);
+    uint32_t i;
+    (void)state;
+    for (i = 0; i < 3; i++) {
+        XYZ[3 * n + 0] = hoof[i].x + 0.08f + 0.03f * (float)i;
+        XYZ[3 * n + 1] = hoof[i].y - 0.05f;
+        XYZ[3 * n + 2] = 0.004f;
+        n++;
+    }
+    XYZ[3 * n + 0] = XYZ[0] + 0.06f;
+    XYZ[3 * n + 1] = XYZ[1];
+    XYZ[3 * n + 2] = XYZ[2] + 0.04f;
+    n++;
+    start_frame(n);
+    assert_true((R.flags & SK_RF_INIT) != 0U);
+    printf("  reflections: hoof error %.3f m\n", hoof_error(hoof));
+    assert_true(hoof_error(hoof) <= 0.05f);
+}
+
+/* the same frame, points in another order: the same start (deterministic,
+ * ties by index only where values tie) within float rounding */
+static void test_order(void **state)
+{
+    sk_model_t sc;
+    sk_vec3_t hoof[4];
+    sk_vec3_t j0[SK_MAX_JOINTS];
+    uint32_t n = make_cloud(&sc, 0.68f, GRAZE, 2.2f, -0.3f, 0.5f, hoof, 0, 1.0f);
+    uint32_t i;
+    (void)state;
+    start_frame(n);
+    assert_true((R.flags & SK_RF_INIT) != 0U);
+    memcpy(j0, R.joints_m, sizeof j0);
+    for (i = 0; i < n / 2U; i++) {
+        uint32_t k;
+        for (k = 0; k < 3U; k++) {
+            float tmp = XYZ[3 * i + k];
+            XYZ[3 * i + k] = XYZ[3 * (n - 1U - i) + k];
+            XYZ[3 * (n - 1U - i) + k] = tmp;
+        }
+    }
+    start_frame(n);
+    assert_true((R.flags & SK_RF_INIT) != 0U);
+    for (i = 0; i < sk_model_sheep()->n_joints; i++) assert_true(sk_vec3_dist(j0[i], R.joints_m[i]) < 0.01f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_poses),      cmocka_unit_test(test_lying), cmocka_unit_test(test_trunk_only),
         cmocka_unit_test(test_too_few),    cmocka_unit_test(test_retry),
+        cmocka_unit_test(test_one_leg_hidden), cmocka_unit_test(test_two_legs_hidden),
+        cmocka_unit_test(test_reflections), cmocka_unit_test(test_order),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,7 +2,8 @@
  * test_kmeans.c - sk_kmeans: planted clusters are found, the result is
  * deterministic (bit-identical on a second run and independent of nothing
  * but the input), the iteration cap reports SK_E_NOCONV with a usable
- * clustering, and bad input is rejected without touching the outputs.
+ * clustering, and bad input is rejected without touching the outputs;
+ * the seeded variant (caller-given initial centres) does the same.
  *
  * Tolerance: planted clusters have 5 mm spread 0.3 m apart; centres within
  * 1 cm of the planted centres.
@@ -144,12 +145,49 @@ static void test_canary(void **state)
     assert_int_equal(A[n + 1], 0xCD);
 }
 
+/* sk_kmeans_seeded: from seeds near the planted centres (even a poor one,
+ * 0.15 m off) the planted clusters come back, cluster c at seed c; the
+ * result does not depend on anything but the input; bad seeds are rejected
+ * without touching the outputs. */
+static void test_seeded(void **state)
+{
+    sk_kmeans_result_t r, r2;
+    sk_vec3_t seeds[4];
+    uint8_t a2[SK_MAX_OBS];
+    uint32_t n = make_planted(6), c;
+    (void)state;
+    for (c = 0; c < 4; c++) seeds[c] = sk_vec3(planted[c].x + 0.03f, planted[c].y - 0.02f, 0.5f);
+    seeds[3].x += 0.15f;
+    assert_int_equal(sk_kmeans_seeded(P, n, 4U, sk_vec3(1.0f, 4.0f, 0.02f), 30U, seeds, A, &r), SK_OK);
+    for (c = 0; c < 4; c++) {
+        float dx = r.centre[c].x - planted[c].x, dy = r.centre[c].y - planted[c].y;
+        assert_true(sqrtf(dx * dx + dy * dy) < 0.01f);
+        assert_int_equal(r.count[c], 6);
+    }
+    for (c = 0; c < n; c++) assert_int_equal(A[c], c % 4);
+    assert_int_equal(sk_kmeans_seeded(P, n, 4U, sk_vec3(1.0f, 4.0f, 0.02f), 30U, seeds, a2, &r2), SK_OK);
+    assert_memory_equal(A, a2, n);
+    assert_memory_equal(r.centre, r2.centre, sizeof r.centre[0] * 4U);
+    /* a seed no point is nearest to is re-seeded: no empty cluster */
+    seeds[3] = sk_vec3(50.0f, 50.0f, 0.0f);
+    assert_true(sk_kmeans_seeded(P, n, 4U, sk_vec3(1.0f, 1.0f, 1.0f), 30U, seeds, A, &r) >= SK_E_NOCONV);
+    for (c = 0; c < 4; c++) assert_true(r.count[c] >= 1U);
+    /* bad input */
+    memset(A, 0xAB, sizeof A);
+    assert_int_equal(sk_kmeans_seeded(P, n, 4U, sk_vec3(1.0f, 1.0f, 1.0f), 30U, NULL, A, &r), SK_E_ARG);
+    assert_int_equal(sk_kmeans_seeded(P, n, 0U, sk_vec3(1.0f, 1.0f, 1.0f), 30U, seeds, A, &r), SK_E_ARG);
+    seeds[1].z = NAN;
+    assert_int_equal(sk_kmeans_seeded(P, n, 4U, sk_vec3(1.0f, 1.0f, 1.0f), 30U, seeds, A, &r), SK_E_NONFINITE);
+    for (c = 0; c < sizeof A; c++) assert_int_equal(A[c], 0xAB);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planted),   cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_identical_points_and_k1), cmocka_unit_test(test_cap),
         cmocka_unit_test(test_bad_input), cmocka_unit_test(test_canary),
+        cmocka_unit_test(test_seeded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -7,7 +7,8 @@
  * weighted per axis (w.x dx^2 + w.y dy^2 + w.z dz^2), so a caller can
  * cluster mostly horizontally (the legs of a standing animal are vertical
  * columns). A cluster that empties is re-seeded with the point farthest
- * from its current centre. Everything is deterministic: no random numbers,
+ * from its current centre. sk_kmeans_seeded starts from given centres
+ * instead. Everything is deterministic: no random numbers,
  * ties by index, a compile-time iteration cap. No heap, no recursion.
  */
 #ifndef SKELTRACK_SK_KMEANS_H
@@ -52,5 +53,17 @@ typedef struct {
  */
 sk_status_t sk_kmeans(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w, uint32_t max_iter,
                       uint8_t *assign, sk_kmeans_result_t *res);
+
+/*
+ * The same from caller-given initial centres instead of the farthest-point
+ * seeding (a caller that knows the layout, e.g. four legs in a rectangle,
+ * seeds one centre per expected group).
+ *   seeds     k initial centres (in), finite
+ * Other arguments and the statuses as sk_kmeans; SK_E_ARG also for a NULL
+ * seeds, SK_E_NONFINITE for a non-finite seed. A seed no point is nearest
+ * to starts as an empty cluster and is re-seeded as in sk_kmeans.
+ */
+sk_status_t sk_kmeans_seeded(const sk_vec3_t *pts, uint32_t n, uint32_t k, sk_vec3_t w, uint32_t max_iter,
+                             const sk_vec3_t *seeds, uint8_t *assign, sk_kmeans_result_t *res);
 
 #endif /* SKELTRACK_SK_KMEANS_H */
