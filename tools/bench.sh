@@ -98,14 +98,16 @@ SM="$O/sheep_mixed"
 say "eval-init: k-means on the sheep (Table II measure)"
 "$S" eval-init --model sheep --method kmeans --in "$SM.c3d" --truth "$SM.truth.csv" --every 10 \
     --report "$O/init_kmeans.json" > "$O/init_kmeans.txt" || problem "eval-init kmeans failed"
-# BENCH-POSEDB: Table I is the pose-database start's table. Its time per
-# start is measured above (skeltrack bench --posedb, the databases of make
-# bench-posedb); its accuracy is not yet drawn here: the human bars use the
-# standing start. Next: `eval-init --method posedb --posedb $O/posedb_34k.skdb`
-# here and plot it with `--paper table1` next to these.
-say "eval-init: standing start on the human (Table I measure)"
-"$S" eval-init --model human --method tpose --in "$H.c3d" --truth "$H.truth.csv" --every 20 \
-    --report "$O/init_tpose.json" > "$O/init_tpose.txt" || problem "eval-init tpose failed"
+# Table I: the pose-database start (34,200 poses of make bench-posedb) on the
+# human walk, mean distance over all joints, the paper's 5/7/10/15 cm; the
+# walk's seed is in no database (its motion is).
+say "eval-init: pose-database start on the human (Table I measure)"
+if [ -f "$O/posedb_34k.skdb" ]; then
+    "$S" eval-init --model human --method posedb --posedb "$O/posedb_34k.skdb" --in "$H.c3d" --truth "$H.truth.csv" \
+        --every 20 --report "$O/init_posedb.json" > "$O/init_posedb.txt" || problem "eval-init posedb failed"
+else
+    problem "no $O/posedb_34k.skdb (make bench-posedb): Table I not measured"
+fi
 
 # ---- figures ---------------------------------------------------------------------
 say "figures into $FIG/"
@@ -130,8 +132,8 @@ plot fig4_velocity velocity --joint l_elbow --in "$H.joints.csv" --label "update
     --title "Velocity of the left elbow, human walk (paper Fig. 4)"
 plot table2_kmeans init --report "$O/init_kmeans.json" --paper table2 \
     --title "K-means start on the sheep against the paper's Table II"
-plot table1_start init --report "$O/init_tpose.json" --paper table1 \
-    --title "Standing start on the human against the paper's Table I (pose-database start: not drawn here yet)"
+plot table1_start init --report "$O/init_posedb.json" --paper table1 \
+    --title "Pose-database start (34,200 poses) on the human against the paper's Table I"
 plot bench_markers bench --in "$O/results.json" --x markers
 plot bench_segments bench --in "$O/results.json" --x segments
 
@@ -173,7 +175,7 @@ elapsed=$(($(date +%s) - t_start))
     echo "| ![lambda_50](figures/fig3_lambda50.svg) | Fig. 3: lambda_50 over time, human walk, T-pose start, update step on and off: mean $(num "$H.on.txt" lambda50_mean) / $(num "$H.off.txt" lambda50_mean) m^2 |"
     echo "| ![velocity](figures/fig4_velocity.svg) | Fig. 4: speed of the left elbow, update on and off; mean joint acceleration $(num "$H.on.txt" joint_accel_mean_mps2) / $(num "$H.off.txt" joint_accel_mean_mps2) m/s^2 (all joints, whole run) |"
     echo "| ![Table II](figures/table2_kmeans.svg) | Table II: k-means start, sheep mixed 30 s seed 9002, every 10th frame: $(pct "$O/init_kmeans.txt" 2) / $(pct "$O/init_kmeans.txt" 3) / $(pct "$O/init_kmeans.txt" 4) / $(pct "$O/init_kmeans.txt" 5) within 3/5/7/10 cm (paper 13.87 / 48.27 / 60.95 / 80.67 %) |"
-    echo "| ![Table I](figures/table1_start.svg) | Table I measure with the standing start (human walk 20 s seed 9003, every 20th frame): $(pct "$O/init_tpose.txt" 2) / $(pct "$O/init_tpose.txt" 3) / $(pct "$O/init_tpose.txt" 4) / $(pct "$O/init_tpose.txt" 5) within 3/5/7/10 cm; the paper's pose database: 22.33 / 54.37 / 81.55 / 89.32 % within 5/7/10/15 cm. Pose-database start: timed in the starts table above, its bars not drawn yet |"
+    echo "| ![Table I](figures/table1_start.svg) | Table I: pose-database start (34,200 synthetic poses, make bench-posedb), human walk 20 s seed 9003 (its motion, not its seed, is in the database), every 20th frame, mean distance over all joints: $(pct "$O/init_posedb.txt" 2) / $(pct "$O/init_posedb.txt" 3) / $(pct "$O/init_posedb.txt" 4) / $(pct "$O/init_posedb.txt" 5) within 5/7/10/15 cm (paper 22.33 / 54.37 / 81.55 / 89.32 %; motions missing from the database: docs/posedb.md) |"
     echo "| ![markers](figures/bench_markers.svg) | step cost against markers (table above) |"
     echo "| ![segments](figures/bench_segments.svg) | step cost against segments (table above) |"
     echo
