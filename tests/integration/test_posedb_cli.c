@@ -34,34 +34,11 @@ static char db_path[700];
 static char rec_path[700];
 static char truth_path[700];
 
-static void read_all(const char *path, char *buf, size_t cap)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = 0;
-    buf[0] = 0;
-    if (f == NULL) {
-        return;
-    }
-    n = fread(buf, 1, cap - 1, f);
-    buf[n] = 0;
-    fclose(f);
-}
-
 static int run(const char *args)
 {
     char cmd[4096];
-    char o[600], e[600];
-    int rc;
-    snprintf(o, sizeof o, "%s/out.txt", td_tmpdir());
-    snprintf(e, sizeof e, "%s/err.txt", td_tmpdir());
-    snprintf(cmd, sizeof cmd, "%s %s >'%s' 2>'%s'", bin, args, o, e);
-    rc = system(cmd);
-    read_all(o, out_buf, sizeof out_buf);
-    read_all(e, err_buf, sizeof err_buf);
-    if (rc == -1 || !WIFEXITED(rc)) {
-        return -1;
-    }
-    return WEXITSTATUS(rc);
+    snprintf(cmd, sizeof cmd, "%s %s", bin, args);
+    return td_run_cmd(td_tmpdir(), cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
 static int count_lines(const char *s)
@@ -93,13 +70,9 @@ static double field(const char *key)
 
 static int setup(void **state)
 {
-    const char *b = getenv("BUILD");
-    struct stat st;
     char args[3000];
     (void)state;
-    snprintf(bin, sizeof bin, "%s/skeltrack", (b != NULL && b[0] != 0) ? b : "build");
-    if (stat(bin, &st) != 0) {
-        fprintf(stderr, "test_posedb_cli: %s does not exist; run `make` first\n", bin);
+    if (td_cli_bin(bin, sizeof bin, "test_posedb_cli") != 0) {
         return -1;
     }
     snprintf(db_path, sizeof db_path, "%s/h.skdb", td_tmpdir());
@@ -217,7 +190,7 @@ static void test_track_posedb(void **state)
     {
         char rep[700];
         snprintf(rep, sizeof rep, "%s/rep.json", td_tmpdir());
-        read_all(rep, out_buf, sizeof out_buf);
+        td_read_all(rep, out_buf, sizeof out_buf);
         assert_non_null(strstr(out_buf, "\"method\": \"posedb\""));
     }
 }
@@ -282,7 +255,7 @@ static void test_evalinit_posedb(void **state)
     {
         char rep[700];
         snprintf(rep, sizeof rep, "%s/ei.json", td_tmpdir());
-        read_all(rep, out_buf, sizeof out_buf);
+        td_read_all(rep, out_buf, sizeof out_buf);
         assert_non_null(strstr(out_buf, "\"measure\": \"all_joints\""));
         assert_non_null(strstr(out_buf, "0.15"));
     }
