@@ -41,34 +41,9 @@ static int run(const char *args)
     return td_run_cmd(td_tmpdir(), cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != 0; s++) {
-        if (*s == '\n') {
-            n++;
-        }
-    }
-    return n;
-}
-
-/* Value of "key: value" in out_buf as a double; fails the test when absent. */
 static double field(const char *key)
 {
-    char pat[80];
-    const char *p;
-    snprintf(pat, sizeof pat, "\n%s: ", key);
-    if (strncmp(out_buf, pat + 1, strlen(pat + 1)) == 0) {
-        p = out_buf + strlen(pat + 1);
-    } else {
-        p = strstr(out_buf, pat);
-        if (p == NULL) {
-            print_error("no '%s:' line in:\n%s\n", key, out_buf);
-            fail();
-        }
-        p += strlen(pat);
-    }
-    return strtod(p, NULL);
+    return td_field(out_buf, key);
 }
 
 static void test_info_cmu(void **state)
@@ -88,7 +63,7 @@ static void test_info_cmu(void **state)
     assert_string_equal(err_buf, "");
     snprintf(args, sizeof args, "info --json '%s'", path);
     assert_int_equal(run(args), 0);
-    assert_int_equal(count_lines(out_buf), 1);
+    assert_int_equal(td_count_lines(out_buf), 1);
     assert_non_null(strstr(out_buf, "\"markers\": 41"));
     assert_non_null(strstr(out_buf, "\"frames\": 1854"));
     assert_non_null(strstr(out_buf, "\"rate_hz\": 120"));
@@ -180,12 +155,12 @@ static void expect_one_line_error(const char *file, const char *args)
 {
     char pre[1200];
     int rc = run(args);
-    if (rc == 0 || count_lines(err_buf) != 1) {
+    if (rc == 0 || td_count_lines(err_buf) != 1) {
         print_error("args: %s\nexit %d\nstderr:\n%s\n", args, rc, err_buf);
     }
     assert_true(rc != 0);
     assert_true(rc != -1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     snprintf(pre, sizeof pre, "skeltrack: %s: ", file);
     if (strncmp(err_buf, pre, strlen(pre)) != 0) {
         print_error("stderr '%s' does not start with '%s'\n", err_buf, pre);
@@ -275,11 +250,11 @@ static void test_usage(void **state)
     assert_int_equal(run("models --help"), 0);
     assert_non_null(strstr(out_buf, "usage: skeltrack models"));
     assert_int_equal(run("info"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_int_equal(run("convert onlyone.c3d"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_int_equal(run("info --bogus x.c3d"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
 }
 
 static void convert_roundtrip(const char *rel, const char *mid_ext)

@@ -264,15 +264,6 @@ static int have_command(const char *args)
     return 1;
 }
 
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != 0; s++) {
-        if (*s == '\n') n++;
-    }
-    return n;
-}
-
 /* The contract; NULL when kept, else what is wrong (static buffer). */
 static const char *violation(const cli_case_t *c, int rc, const char *needle)
 {
@@ -286,8 +277,8 @@ static const char *violation(const cli_case_t *c, int rc, const char *needle)
         snprintf(why, sizeof why, "exit status 0 (stderr: '%.300s')", err_buf);
     } else if (n == 0) {
         snprintf(why, sizeof why, "exit %d with nothing on stderr", rc);
-    } else if (count_lines(err_buf) != 1 || err_buf[n - 1] != '\n') {
-        snprintf(why, sizeof why, "exit %d with %d lines on stderr: '%.400s'", rc, count_lines(err_buf), err_buf);
+    } else if (td_count_lines(err_buf) != 1 || err_buf[n - 1] != '\n') {
+        snprintf(why, sizeof why, "exit %d with %d lines on stderr: '%.400s'", rc, td_count_lines(err_buf), err_buf);
     } else if (strncmp(err_buf, "skeltrack: ", 11) != 0) {
         snprintf(why, sizeof why, "the line does not start with 'skeltrack: ': '%.300s'", err_buf);
     } else if (strstr(err_buf, needle) == NULL) {

@@ -39,15 +39,6 @@ static int run(const char *args)
     return td_run_cmd(dir, cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != 0; s++) {
-        n += *s == '\n';
-    }
-    return n;
-}
-
 static int count_str(const char *hay, const char *needle)
 {
     int n = 0;
@@ -99,7 +90,7 @@ static void assert_one_line_naming(const char *path)
         print_error("stderr does not start with '%s':\n%s\n", pre, err_buf);
         fail();
     }
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
 }
 
 /* Column index of name in the CSV header line, or -1. */
@@ -190,7 +181,7 @@ static void test_frame_log(void **state)
     assert_true(strncmp(csv, "frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,n_markers,cost_m2,lambda50_m2\n",
                         strlen("frame,time_s,status,flags,pose_valid,n_obs,n_labeled,n_ghosts,n_markers,cost_m2,lambda50_m2\n")) == 0);
     /* 4 s at 100 Hz: a row a frame */
-    assert_int_equal(count_lines(csv), 401);
+    assert_int_equal(td_count_lines(csv), 401);
     rows = cells_present(csv, 10, 1, has_a, 100000);
     assert_int_equal(rows, 400);
     for (i = 0; i < rows; i++) valid += has_a[i];
@@ -434,10 +425,10 @@ static void test_errors(void **state)
     assert_one_line_naming(bad);
     /* usage errors: exit 2, one line */
     assert_int_equal(run("plot nonsense -o x.svg"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     snprintf(args, sizeof args, "plot lambda --in '%s'", path_hf);
     assert_int_equal(run(args), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_int_equal(run("plot --help"), 0);
     assert_non_null(strstr(out_buf, "velocity"));
     /* track --frame-log into a missing folder */

@@ -41,31 +41,9 @@ static int run(const char *args)
     return td_run_cmd(td_tmpdir(), cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != 0; s++) {
-        n += *s == '\n';
-    }
-    return n;
-}
-
 static double field(const char *key)
 {
-    char pat[80];
-    const char *p;
-    snprintf(pat, sizeof pat, "\n%s: ", key);
-    if (strncmp(out_buf, pat + 1, strlen(pat + 1)) == 0) {
-        p = out_buf + strlen(pat + 1);
-    } else {
-        p = strstr(out_buf, pat);
-        if (p == NULL) {
-            print_error("no '%s:' line in:\n%s\n", key, out_buf);
-            fail();
-        }
-        p += strlen(pat);
-    }
-    return strtod(p, NULL);
+    return td_field(out_buf, key);
 }
 
 static int setup(void **state)
@@ -130,7 +108,7 @@ static void test_info_refuses(void **state)
     /* another model */
     snprintf(args, sizeof args, "posedb info '%s' --model sheep", db_path);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "another model"));
     /* truncated copy, then a copy with one byte changed */
     snprintf(bad, sizeof bad, "%s/bad.skdb", td_tmpdir());
@@ -146,7 +124,7 @@ static void test_info_refuses(void **state)
     fclose(out);
     snprintf(args, sizeof args, "posedb info '%s'", bad);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "not a valid pose database"));
     in = fopen(db_path, "rb");
     out = fopen(bad, "wb");
@@ -162,15 +140,15 @@ static void test_info_refuses(void **state)
     /* track and eval-init refuse it too, in one line */
     snprintf(args, sizeof args, "track --model human --init posedb --posedb '%s' --in '%s' --quiet", bad, rec_path);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     snprintf(args, sizeof args, "track --model human --init posedb --posedb '%s/none.skdb' --in '%s' --quiet", td_tmpdir(),
              rec_path);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "none.skdb"));
     /* usage errors */
     assert_int_equal(run("posedb build --model human --out x.skdb"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_int_equal(run("posedb frob"), 2);
     assert_int_equal(run("posedb build --model human --from-synth walk --drop-s 3 --out x.skdb"), 2);
 }
@@ -220,11 +198,11 @@ static void test_build_any_model(void **state)
     assert_non_null(strstr(out_buf, "\nchecksums: ok\n"));
     snprintf(args, sizeof args, "posedb build --model human --from-gait walk --out '%s/x.skdb'", td_tmpdir());
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "quadruped"));
     snprintf(args, sizeof args, "posedb build --model models/mouse.model --from-gait gallop --out '%s/x.skdb'", td_tmpdir());
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_int_equal(run("posedb build --model human --from-limits 0 --out x.skdb"), 2);
 }
 

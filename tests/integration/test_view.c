@@ -48,15 +48,6 @@ static int run(const char *args)
     return run_cmd(cmd);
 }
 
-static int count_lines(const char *s)
-{
-    int n = 0;
-    for (; *s != 0; s++) {
-        n += *s == '\n';
-    }
-    return n;
-}
-
 static int setup(void **state)
 {
     char args[4096];
@@ -158,7 +149,7 @@ static void test_errors(void **state)
     snprintf(bad, sizeof bad, "%s/no_such.c3d", dir);
     snprintf(args, sizeof args, "view '%s' '%s' '%s' -o '%s/e.html'", path_h, bad, path_hj, dir);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     {
         char pre[PATH_LEN + 32];
         snprintf(pre, sizeof pre, "skeltrack: %s: ", bad);
@@ -167,16 +158,16 @@ static void test_errors(void **state)
     /* the joints of another model */
     snprintf(args, sizeof args, "view '%s' '%s' '%s' -o '%s/e.html' --model sheep", path_h, path_hl, path_hj, dir);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_true(strncmp(err_buf, "skeltrack: sheep: ", 18) == 0);
     /* unwritable output */
     snprintf(args, sizeof args, "view '%s' '%s' '%s' -o '%s/no_dir/e.html'", path_h, path_hl, path_hj, dir);
     assert_int_equal(run(args), 1);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "no_dir/e.html: "));
     /* usage */
     assert_int_equal(run("view a b"), 2);
-    assert_int_equal(count_lines(err_buf), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
 }
 
 /* ---- PNG reading: inflate (RFC 1951) + PNG unfilter ------------------------ */

@@ -3,12 +3,17 @@
  */
 #include "test_data.h"
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cmocka.h>
 
 static int is_dir(const char *p)
 {
@@ -111,4 +116,31 @@ int td_run_cmd(const char *dir, const char *cmd, unsigned timeout_s, char *out, 
         return -1;
     }
     return WEXITSTATUS(rc);
+}
+
+int td_count_lines(const char *s)
+{
+    int n = 0;
+    for (; *s != 0; s++) {
+        n += *s == '\n';
+    }
+    return n;
+}
+
+double td_field(const char *buf, const char *key)
+{
+    char pat[80];
+    const char *p;
+    snprintf(pat, sizeof pat, "\n%s: ", key);
+    if (strncmp(buf, pat + 1, strlen(pat + 1)) == 0) {
+        p = buf + strlen(pat + 1);
+    } else {
+        p = strstr(buf, pat);
+        if (p == NULL) {
+            print_error("no '%s:' line in:\n%s\n", key, buf);
+            fail();
+        }
+        p += strlen(pat);
+    }
+    return strtod(p, NULL);
 }

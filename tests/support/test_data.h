@@ -37,4 +37,11 @@ void td_read_all(const char *path, char *buf, size_t cap);
 int td_run_cmd(const char *dir, const char *cmd, unsigned timeout_s, char *out, size_t out_cap, char *err,
                size_t err_cap);
 
+/* Lines (newline characters) in s. */
+int td_count_lines(const char *s);
+
+/* The value of a "key: value" line of buf as a double; fails the current
+ * test (CMocka fail()) when buf has no such line. */
+double td_field(const char *buf, const char *key);
+
 #endif
