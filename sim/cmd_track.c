@@ -13,7 +13,7 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: skeltrack track --model M --init tpose|kmeans|posedb|oracle [--posedb DB] [--no-update]\n"
+            "usage: skeltrack track --model M --init tpose|kmeans|posedb|oracle [--posedb DB] [--no-update] [--init-hold]\n"
             "                       --in REC.(c3d|trc) [--in-extra CLUTTER.trc] [--out LABELED.(c3d|trc)]\n"
             "                       [--bvh SKEL.bvh] [--joints JOINTS.csv] [--truth TRUTH.csv]\n"
             "                       [--report REPORT.json] [--frame-log FRAMES.csv] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
@@ -23,7 +23,10 @@ static void usage(FILE *f)
             "--frame-log writes one CSV row a frame: status, flags, point counts, f(C_t) and lambda_50.\n"
             "--init posedb reads --posedb DB (default: posedb/<model>.skdb next to this program, else\n"
             "build/posedb/<model>.skdb; `make posedb` builds them; docs/posedb.md); --window N tracks\n"
-            "its candidates over N frames and keeps the lowest lambda (paper IV-A; default 1).\n");
+            "its candidates over N frames and keeps the lowest lambda (paper IV-A; default 1).\n"
+            "--init-hold: the standing start also fits the model held to its template (feet flat,\n"
+            "wrists straight) and keeps that fit when it explains the points within 4 mm RMS of the\n"
+            "free fit; for subjects known to stand as the template does (docs/algorithms.md).\n");
 }
 
 static int parse_up(const char *s, int *axis, int *sign)
@@ -70,6 +73,7 @@ int cmd_track(int argc, char **argv)
             o.posedb_window = (int)wv;
         }
         else if (!strcmp(a, "--no-update")) { o.update = 0; }
+        else if (!strcmp(a, "--init-hold")) { o.init_hold = 1; }
         else if (!strcmp(a, "--in")) { NEEDV; o.in = v; }
         else if (!strcmp(a, "--in-extra")) { NEEDV; o.in_extra = v; }
         else if (!strcmp(a, "--out")) { NEEDV; o.out = v; }

@@ -349,6 +349,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
 
     sk_params_default(&prm);
     prm.update = o->update != 0;
+    prm.init_hold = o->init_hold != 0;
     prm.height_m = (float)o->height_m;
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
     else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;

@@ -26,6 +26,7 @@ typedef struct {
     const char *posedb;      /* pose database for --init posedb (NULL: posedb_default_path) */
     int posedb_window;       /* --init posedb: frames its candidates are tracked over (0: default) */
     int update;              /* 1: Kalman update step on */
+    int init_hold;           /* 1: standing start held to the template (--init-hold) */
     uint64_t seed;           /* shuffle seed */
     int up;                  /* -1 auto, else axis 0..2 */
     int up_sign;

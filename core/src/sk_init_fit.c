@@ -79,6 +79,28 @@ float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, fl
     return score;
 }
 
+/* Virtual targets holding each hand and foot near its rest orientation
+ * relative to its parent (t->frames current); returns the new count. */
+static uint32_t rest_end_targets(sk_tracker_t *t, float w, uint32_t n_tg)
+{
+    uint32_t n = n_tg;
+    if (w > 0.0f) {
+        uint32_t s;
+        for (s = 1U; (s < t->model.n_segments) && (s < SK_MAX_SEGMENTS) && (n < SK_MAX_TARGETS); s++) {
+            const sk_segment_t *sg = &t->model.seg[s];
+            if ((sg->limb_level == 3U) && (sg->parent >= 0) && (sg->parent < (int32_t)SK_MAX_SEGMENTS)) {
+                uint32_t p = (uint32_t)sg->parent;
+                t->tg[n].segment = s;
+                t->tg[n].local_m = sg->end_m;
+                t->tg[n].target_m = sk_vec3_add(t->frames.pos_m[s], sk_mat3_mulv(t->frames.rmat[p], sg->end_m));
+                t->tg[n].weight = w;
+                n++;
+            }
+        }
+    }
+    return n;
+}
+
 void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const sk_pose_t *prior)
 {
     sk_solve_params_t sp = t->params.solve;
@@ -86,6 +108,10 @@ void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const
     uint32_t j;
     sp.max_iter = 5U;
     sp.huber_m = c->huber_m;
+    if (c->prior_w > 0.0f) {
+        sp.w_prior = c->prior_w;
+        sp.w_prior_free = c->prior_w;
+    }
     for (it = 0U; (it < c->iters) && (it < SK_INIT_ICP_MAX_ITERS); it++) {
         uint32_t n_tg = 0U;
         (void)sk_fk(&t->model, pose, &t->frames);
@@ -105,6 +131,7 @@ void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const
         if (n_tg < c->min_points) {
             break;
         }
+        n_tg = rest_end_targets(t, c->rest_end_w, n_tg);
         (void)sk_solve_pose(&t->model, &sp, t->tg, n_tg, prior, pose, &t->sw, NULL);
     }
 }

@@ -8,8 +8,15 @@
  * scaled rest model is placed on the cloud and fitted by an ICP loop: each
  * point is attached to its most likely segment at the closest skin point,
  * and the pose solver pulls those skin points onto the points. The
- * hypothesis with the lowest residual wins; above init_max_rms_m the frame
- * does not show a standing subject and the start declines.
+ * hypothesis with the lowest residual wins.
+ * With params.init_hold the whole search runs twice: free, and held to the
+ * template (a weak prior on every joint, hands and feet pulled to their rest
+ * orientation, a penalty for joints under the floor). Two or
+ * three markers per limb segment leave a free fit room to twist a foot or
+ * swing a straight arm without any cost, and those errors would stay in the
+ * marker offsets; the held fit wins whenever its RMS is within
+ * TP_HELD_SLACK_M of the free one's. Above init_max_rms_m the frame does
+ * not show a standing subject and the start declines.
  */
 #include "sk_internal.h"
 
@@ -23,16 +30,26 @@
 #define TP_ICP_MAX_ITERS SK_INIT_ICP_MAX_ITERS
 #define TP_MIN_POINTS 8U
 #define TP_LIK_USE 0.02f       /* points less likely than this on every segment are ignored */
+#define TP_FLOOR_SLACK_M 0.02f /* joints may sit this far under the lowest point */
+#define TP_FLOOR_W 0.1f        /* weight of the below-floor term in the score */
+#define TP_PRIOR_W 0.01f       /* held fits: prior on every joint, m^2/rad^2 */
+#define TP_REST_END_W 1.0f     /* held fits: weight pulling hands and feet to rest */
+#define TP_HELD_SLACK_M 0.004f /* the held fit wins within this much RMS of the free one */
 
-/* ICP fit of t->model at *pose to the valid points; returns the score. */
-static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rms_out)
+/* ICP fit of t->model at *pose to the valid points; returns the score.
+ * held: the fit is held to its starting pose (a weak prior on every joint,
+ * hands and feet pulled to their rest orientation). */
+static float icp_fit(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, bool held, float *rms_out)
 {
+    sk_pose_t prior = *pose;
     sk_init_icp_t c;
     c.iters = iters;
     c.min_points = TP_MIN_POINTS;
     c.lik_use = TP_LIK_USE;
     c.huber_m = 0.03f;
-    sk_init_icp(t, pose, &c, NULL);
+    c.rest_end_w = held ? TP_REST_END_W : 0.0f;
+    c.prior_w = held ? TP_PRIOR_W : 0.0f;
+    sk_init_icp(t, pose, &c, held ? &prior : NULL);
     return sk_init_fit_score(t, pose, rms_out);
 }
 
@@ -146,6 +163,26 @@ static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, fl
     t->iw.pose.root_m.z += (c->floor_z - (0.02f * h)) + dz;
 }
 
+/* A standing subject has nothing below the floor: the squared depth of
+ * every joint more than TP_FLOOR_SLACK_M under the lowest point, weighted
+ * so that a foot pitched 8 cm into the floor loses against a few mm of RMS.
+ * t->frames holds the fitted pose (icp_fit leaves it there). */
+static float below_floor(sk_tracker_t *t, float floor_z)
+{
+    sk_vec3_t jw[SK_MAX_JOINTS];
+    float pen = 0.0f;
+    uint32_t i;
+    (void)sk_fk(&t->model, &t->iw.pose, &t->frames);
+    (void)sk_fk_joints(&t->model, &t->frames, jw);
+    for (i = 0U; (i < t->model.n_joints) && (i < SK_MAX_JOINTS); i++) {
+        float d = (floor_z - TP_FLOOR_SLACK_M) - jw[i].z;
+        if (d > 0.0f) {
+            pen += TP_FLOOR_W * d * d;
+        }
+    }
+    return pen;
+}
+
 /* The best hypothesis so far. */
 typedef struct {
     float score;
@@ -154,6 +191,7 @@ typedef struct {
     float h;
     float dz;
     uint32_t arm;
+    bool held;          /* the search's ICP fits are held to the template */
 } tp_best_t;
 
 /* Fit one hypothesis and keep it when it beats *b. */
@@ -167,7 +205,7 @@ static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, f
     if ((arm < 3U) && (sk_model_scale(t->model_ref, h, &t->model) == SK_OK)) {
         float score;
         place_hypothesis(t, c, yaw, arm_deg[arm] * 0.017453293f, la, ra, h, dz);
-        score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, &rms);
+        score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, b->held, &rms) + (b->held ? below_floor(t, c->floor_z) : 0.0f);
         if (score < b->score) {
             b->score = score;
             b->rms = rms;
@@ -181,33 +219,88 @@ static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, f
     }
 }
 
-sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+/* The whole search (coarse headings and arm poses, fine scale, height and
+ * heading, a long polish), its winner in t->iw.best_pose / best_model. */
+static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed_h, tp_best_t *b)
 {
     static const float fine_scale[5] = {0.94f, 0.97f, 1.0f, 1.03f, 1.06f};
     static const float fine_dz[5] = {-0.05f, -0.025f, 0.0f, 0.025f, 0.05f};
     static const float fine_yaw[2] = {-0.2f, 0.2f};
     const sk_model_t *ref = t->model_ref;
+    uint32_t k;
+    uint32_t ia;
+    uint32_t n_arm = 1U;
+    bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
+    b->score = 1.0e30f;
+    b->rms = 1.0f;
+    b->yaw = 0.0f;
+    b->h = 1.0f;
+    b->dz = 0.0f;
+    b->arm = 0U;
+    if (biped && (sk_model_find_segment(ref, "l_upperarm") >= 0) && (sk_model_find_segment(ref, "r_upperarm") >= 0)) {
+        n_arm = 3U;
+    }
+    /* coarse: eight headings from the cloud's principal axis (a standing
+     * cloud with arms down need not be widest from left to right), every arm
+     * pose, the estimated height */
+    for (k = 0U; k < 11U; k++) {
+        float yaw = c->yaw + (0.78539816f * (float)k);
+        if (k >= 8U) {
+            /* and around the heading the feet give */
+            yaw = c->yaw_feet + (0.35f * ((float)k - 9.0f));
+        }
+        if ((k < 8U) || (biped && c->have_feet)) {
+            for (ia = 0U; ia < n_arm; ia++) {
+                try_hypothesis(t, c, b, yaw, ia, h0, 0.0f);
+            }
+        }
+    }
+    /* fine: scale, height above the floor (which the cylinders of legs and
+     * trunk hardly constrain on their own) and heading around the winner */
+    if (b->score < 1.0e29f) {
+        float h1 = b->h;
+        uint32_t iz;
+        for (k = 0U; k < 5U; k++) {
+            for (iz = 0U; iz < 5U; iz++) {
+                if (((k != 2U) || (iz != 2U)) && (!fixed_h || (k == 2U))) {
+                    try_hypothesis(t, c, b, b->yaw, b->arm, h1 * fine_scale[k], fine_dz[iz]);
+                }
+            }
+        }
+        {
+            float yaw1 = b->yaw;
+            for (k = 0U; k < 2U; k++) {
+                try_hypothesis(t, c, b, yaw1 + fine_yaw[k], b->arm, b->h, b->dz);
+            }
+        }
+        /* polish the winner with a longer ICP */
+        t->model = t->iw.best_model;
+        t->iw.pose = t->iw.best_pose;
+        {
+            float rms = 1.0f;
+            float score = icp_fit(t, &t->iw.pose, TP_ICP_MAX_ITERS, b->held, &rms) + (b->held ? below_floor(t, c->floor_z) : 0.0f);
+            if (score < b->score) {
+                b->score = score;
+                b->rms = rms;
+                t->iw.best_pose = t->iw.pose;
+            }
+        }
+    }
+}
+
+sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
+{
+    const sk_model_t *ref = t->model_ref;
     tp_cloud_t c;
     tp_best_t b;
     sk_status_t st = SK_OK;
     float h0;
-    uint32_t k;
-    uint32_t ia;
-    uint32_t n_arm = 1U;
     bool fixed_h = (t->params.height_m > 0.0f);
-    bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
     b.score = 1.0e30f;
     b.rms = 1.0f;
-    b.yaw = 0.0f;
-    b.h = 1.0f;
-    b.dz = 0.0f;
-    b.arm = 0U;
     cloud_stats(t, &c);
-    if (biped) {
+    if (ref->body == (uint32_t)SK_BODY_BIPED) {
         h0 = (c.top_z - c.floor_z) / 0.96f;
-        if ((sk_model_find_segment(ref, "l_upperarm") >= 0) && (sk_model_find_segment(ref, "r_upperarm") >= 0)) {
-            n_arm = 3U;
-        }
     } else {
         h0 = (c.top_z - c.floor_z) / 1.10f;
     }
@@ -217,49 +310,23 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     if ((c.n < TP_MIN_POINTS) || !(h0 > 0.05f) || !(h0 < 5.0f)) {
         st = SK_E_CANNOT_INIT;
     }
-    /* coarse: eight headings from the cloud's principal axis (a standing
-     * cloud with arms down need not be widest from left to right), every arm
-     * pose, the estimated height */
-    for (k = 0U; (k < 11U) && (st == SK_OK); k++) {
-        float yaw = c.yaw + (0.78539816f * (float)k);
-        if (k >= 8U) {
-            /* and around the heading the feet give */
-            yaw = c.yaw_feet + (0.35f * ((float)k - 9.0f));
-        }
-        if ((k < 8U) || (biped && c.have_feet)) {
-            for (ia = 0U; ia < n_arm; ia++) {
-                try_hypothesis(t, &c, &b, yaw, ia, h0, 0.0f);
-            }
-        }
-    }
-    /* fine: scale, height above the floor (which the cylinders of legs and
-     * trunk hardly constrain on their own) and heading around the winner */
-    if ((st == SK_OK) && (b.score < 1.0e29f)) {
-        float h1 = b.h;
-        uint32_t iz;
-        for (k = 0U; k < 5U; k++) {
-            for (iz = 0U; iz < 5U; iz++) {
-                if (((k != 2U) || (iz != 2U)) && (!fixed_h || (k == 2U))) {
-                    try_hypothesis(t, &c, &b, b.yaw, b.arm, h1 * fine_scale[k], fine_dz[iz]);
-                }
-            }
-        }
-        {
-            float yaw1 = b.yaw;
-            for (k = 0U; k < 2U; k++) {
-                try_hypothesis(t, &c, &b, yaw1 + fine_yaw[k], b.arm, b.h, b.dz);
-            }
-        }
-        /* polish the winner with a longer ICP */
-        t->model = t->iw.best_model;
-        t->iw.pose = t->iw.best_pose;
-        {
-            float rms = 1.0f;
-            float score = icp_fit(t, &t->iw.pose, TP_ICP_MAX_ITERS, &rms);
-            if (score < b.score) {
-                b.score = score;
-                b.rms = rms;
-                t->iw.best_pose = t->iw.pose;
+    if (st == SK_OK) {
+        b.held = false;
+        tp_search(t, &c, h0, fixed_h, &b);
+        /* the same search held to the template: a standing subject is
+         * closer to it than a free fit of two or three markers per limb
+         * segment says, so it wins unless the points fit it clearly worse
+         * (a subject that is not standing as the template does) */
+        if (t->params.init_hold && (b.score < 1.0e29f)) {
+            sk_pose_t free_pose = t->iw.best_pose;
+            tp_best_t bh;
+            bh.held = true;
+            tp_search(t, &c, h0, fixed_h, &bh);
+            if ((bh.score < 1.0e29f) && (bh.rms <= (b.rms + TP_HELD_SLACK_M))) {
+                b = bh;
+            } else {
+                t->iw.best_pose = free_pose;
+                (void)sk_model_scale(ref, b.h, &t->iw.best_model);
             }
         }
     }

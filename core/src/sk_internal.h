@@ -66,13 +66,19 @@ float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, fl
  * SK_INIT_ICP_MAX_ITERS) of attaching every valid point at least c->lik_use
  * likely to its most likely segment's closest skin point and solving (5 LM
  * iterations, Huber c->huber_m, prior when not NULL); stops when fewer than
- * c->min_points attach. */
+ * c->min_points attach. With c->rest_end_w > 0 every hand and foot
+ * (limb_level 3) also gets a virtual target of that weight pulling its end
+ * to where the rest pose would put it relative to its parent: a standing
+ * subject's feet are flat and its wrists straight, which three markers on a
+ * short segment do not pin down on their own. */
 #define SK_INIT_ICP_MAX_ITERS 20U
 typedef struct {
     uint32_t iters;
     uint32_t min_points;
     float lik_use;
     float huber_m;
+    float rest_end_w;
+    float prior_w;        /* > 0: w_prior and w_prior_free of the solve (m^2/rad^2) */
 } sk_init_icp_t;
 void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const sk_pose_t *prior);
 

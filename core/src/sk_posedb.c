@@ -1000,6 +1000,8 @@ static float pdb_icp(sk_tracker_t *t, sk_pose_t *pose, uint32_t iters, float *rm
     c.min_points = PDB_MIN_POINTS;
     c.lik_use = PDB_LIK_USE;
     c.huber_m = PDB_HUBER_M * len;
+    c.rest_end_w = 0.0f;
+    c.prior_w = 0.0f;
     /* held weakly to the database pose (t->pdb.prior, set by the caller):
      * directions the markers do not see (a trunk sliding along its axis
      * while the knees bend) stay as the database pose has them */

@@ -48,6 +48,7 @@ static void params_fill(sk_params_t *p)
     p->height_m = 0.0f;
     p->init_max_rms_m = 0.05f;
     p->init_window = 1U;
+    p->init_hold = false;
     sk_solve_params_default(&p->solve);
 }
 

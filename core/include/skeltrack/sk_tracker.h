@@ -112,6 +112,10 @@ typedef struct {
     uint32_t init_window;    /* pose-database start: frames its candidates are tracked over
                                 before the lowest lambda wins (paper IV-A), 1..SK_INIT_WINDOW;
                                 1 (default) = decide on the first frame (docs/posedb.md) */
+    bool init_hold;          /* standing start: search again held to the template (feet flat,
+                                wrists straight, joints near the template) and keep that fit
+                                when its RMS is within 4 mm of the free one; for subjects known
+                                to stand as the template does (docs/algorithms.md); default off */
     sk_solve_params_t solve;
 } sk_params_t;
 
