@@ -20,7 +20,7 @@ row_synth() { # name model motion seconds seed init [extra track args]
     "$S" track --model "$model" --init "$init" --in "$E/$name.c3d" --truth "$E/$name.csv" \
         --report "$E/$name.json" "$@" > "$E/$name.txt"
     hoof=$(num "$E/$name.txt" hoof_error_mean_m); [ -n "$hoof" ] || hoof="-"
-    echo "| $name | $model $motion ${secs}s seed $seed | $init | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | $hoof | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
+    echo "| $name | $model $motion ${secs}s seed $seed | $init${*:+ $*} | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | $hoof | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
 }
 {
 echo "### Synthetic recordings (generator defaults: 5 % occlusion, 0.5 ghosts/frame, 0.5 mm noise, wobble, coat shift)"
@@ -31,7 +31,9 @@ echo
 echo "| case | recording | init | labeling acc. | labeled | swaps | mean joint err (m) | mean hoof err (m) | lost | lambda_50 mean (m^2) | mean joint accel (m/s^2) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 row_synth human_mixed_5min human mixed 300 4001 tpose
+row_synth human_mixed_5min_hold human mixed 300 4001 tpose --init-hold
 row_synth human_walk human walk 60 4002 tpose
+row_synth human_walk_hold human walk 60 4002 tpose --init-hold
 row_synth human_walk_oracle human walk 60 4002 oracle
 row_synth sheep_mixed sheep mixed 60 4003 oracle
 row_synth sheep_walk sheep walk 60 4004 oracle
