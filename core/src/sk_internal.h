@@ -35,6 +35,12 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
 /* Exchange stage-1 labels of nearby markers on different segments when the
  * skeleton's prediction clearly prefers it; returns the exchanges made. */
 uint32_t sk_label_swap_check(sk_tracker_t *t);
+/* After a solve (t->frames at this frame's pose): a label whose point lies
+ * far from its marker (SK_MOVE_MIN_M) and clearly nearer where an unlabeled
+ * marker of the same segment should be moves to that marker (the label went
+ * to the wrong one of two neighbours, e.g. when a limb moved further than
+ * the gate in one frame); returns the labels moved. */
+uint32_t sk_label_move_check(sk_tracker_t *t);
 void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
 
 /* sk_init_tpose.c: standing-pose initialization; fills t->model (scaled) and

@@ -13,6 +13,14 @@
 #include <math.h>
 #include <stddef.h>
 
+/* a stage-1 label this far (m) from its marker's prediction may belong to
+ * another marker of the segment ... */
+#define SK_MOVE_MIN_M 0.015f
+/* ... whose prediction is nearer by this ratio of squared distances, */
+#define SK_MOVE_RATIO 0.25f
+/* ... in this many frames in a row */
+#define SK_MOVE_FRAMES 3U
+
 /* Assign rows (markers, predicted positions pred[], gates gate[]) to the
  * still-unlabeled valid observations; returns the number of labels made.
  * A row's cost is truncated at its own gate: that is its "unassigned" cost. */
@@ -453,4 +461,67 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
             t->cand[k].active = 0U;
         }
     }
+}
+
+uint32_t sk_label_move_check(sk_tracker_t *t)
+{
+    uint32_t a;
+    uint32_t b;
+    uint32_t moved = 0U;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M;
+    for (a = 0U; a < t->n_markers; a++) {
+        sk_marker_t *ma = &t->marker[a];
+        int16_t oa = t->marker_obs[a];
+        int32_t bb = -1;
+        if (oa >= 0) {
+            sk_vec3_t z = t->obs[oa];
+            float own = sk_vec3_dist2(sk_frames_point(&t->frames, ma->segment, ma->off_m), z);
+            if (own > min2) {
+                float best = own;
+                float second = own;
+                for (b = 0U; b < t->n_markers; b++) {
+                    const sk_marker_t *mb = &t->marker[b];
+                    if ((b != a) && (mb->active != 0U) && (t->marker_obs[b] < 0) && (mb->segment == ma->segment)) {
+                        float d2 = sk_vec3_dist2(sk_frames_point(&t->frames, mb->segment, mb->off_m), z);
+                        if (d2 < best) {
+                            second = best;
+                            best = d2;
+                            bb = (int32_t)b;
+                        } else if (d2 < second) {
+                            second = d2;
+                        } else {
+                            /* further */
+                        }
+                    }
+                }
+                /* clearly that marker, and no other unlabeled one about as near */
+                if (!((best < (SK_MOVE_RATIO * own)) && (best < (SK_MOVE_RATIO * second)))) {
+                    bb = -1;
+                }
+            }
+        }
+        if (bb < 0) {
+            ma->move_run = 0U;
+        } else {
+            uint32_t ub = (uint32_t)bb;
+            /* the same neighbour in SK_MOVE_FRAMES frames in a row: not a
+             * moment of a poorly solved pose */
+            if ((ma->move_run > 0U) && (ma->move_to == (uint8_t)ub)) {
+                ma->move_run++;
+            } else {
+                ma->move_to = (uint8_t)ub;
+                ma->move_run = 1U;
+            }
+            if (ma->move_run >= SK_MOVE_FRAMES) {
+                ma->move_run = 0U;
+                t->marker_obs[a] = -1;
+                t->marker_obs[ub] = oa;
+                t->obs_label[oa] = (int16_t)ub;
+                t->marker[ub].move_run = 0U;
+                moved++;
+            }
+        }
+    }
+    t->count.labels_moved += moved;
+    return moved;
 }

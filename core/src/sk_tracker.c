@@ -655,6 +655,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     uint32_t n_active = 0U;
     uint32_t n_seen = 0U;
     uint32_t n_lab = 0U;
+    uint32_t moved;
     float rms = 0.0f;
     bool bad;
     bool pose_ok = true;
@@ -694,7 +695,9 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         n_tg = collect_targets(t);
         st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     }
-    if (drop_outliers(t) > 0U) {
+    /* a label on the wrong one of two neighbours, then the outliers */
+    moved = sk_label_move_check(t);
+    if ((moved + drop_outliers(t)) > 0U) {
         n_tg = collect_targets(t);
         st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     }

@@ -315,6 +315,94 @@ static void test_stage_skeleton(void **state)
     assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
 }
 
+/* The move check after a solve: a label whose point lies where an unlabeled
+ * marker of the same segment should be (and far from its own marker) moves
+ * to that marker once it has sat there after three solves in a row; not when
+ * the point is near its own marker, not when two unlabeled markers are about
+ * as near, not to a marker of another segment. Distances: own 30 mm
+ * (> 15 mm), the other 3 mm (9 mm^2 < 0.25 * 900 mm^2). */
+static void move_setup(int32_t s, int32_t s_other)
+{
+    sk_vec3_t off_a = sk_vec3(0.035f, 0.0f, -0.10f);
+    sk_vec3_t off_b = sk_vec3(0.035f, 0.0f, -0.13f);
+    fresh();
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 1U); /* 0: labeled */
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off_a;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U); /* 1: unlabeled */
+    T.marker[1].segment = (uint8_t)s_other;
+    T.marker[1].off_m = off_b;
+    add_obs(sk_vec3_add(sk_frames_point(&T.frames, (uint32_t)s_other, off_b), sk_vec3(0.0f, 0.003f, 0.0f)));
+    T.obs_label[0] = 0;
+    T.marker_obs[0] = 0;
+}
+
+/* three frames of the move check that must leave the label where it is */
+static void three_checks(void)
+{
+    uint32_t k;
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_move_check(&T), 0);
+    }
+}
+
+static void test_move_check(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_forearm");
+    int32_t s2 = sk_model_find_segment(m, "r_forearm");
+    uint32_t before;
+    (void)state;
+    assert_true((s >= 0) && (s2 >= 0));
+    /* the point sits on marker 1's place: the label moves in the third frame */
+    move_setup(s, s);
+    before = T.count.labels_moved;
+    assert_int_equal(sk_label_move_check(&T), 0);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(sk_label_move_check(&T), 1);
+    assert_int_equal(T.obs_label[0], 1);
+    assert_int_equal(T.marker_obs[1], 0);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.count.labels_moved, before + 1U);
+    /* the point near its own marker (within 15 mm): it stays */
+    move_setup(s, s);
+    T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.12f); /* 10 mm from the point's place */
+    three_checks();
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.marker_obs[1], -1);
+    /* a second unlabeled marker of the segment about as near: ambiguous, it stays */
+    move_setup(s, s);
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[2].segment = (uint8_t)s;
+    T.marker[2].off_m = sk_vec3(0.035f, 0.0f, -0.131f); /* 1 mm from marker 1 */
+    three_checks();
+    assert_int_equal(T.obs_label[0], 0);
+    /* the near unlabeled marker rides another segment: not a neighbour, it stays */
+    move_setup(s, s2);
+    three_checks();
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.marker_obs[1], -1);
+    /* an inactive marker is not a target */
+    move_setup(s, s);
+    T.marker[1].active = 0U;
+    three_checks();
+    assert_int_equal(T.obs_label[0], 0);
+    /* an interrupted run starts again: two frames on marker 1's place, one
+     * near its own (the run resets), then two more are not enough */
+    move_setup(s, s);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.13f);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.10f);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    assert_int_equal(sk_label_move_check(&T), 0);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(sk_label_move_check(&T), 1);
+    assert_int_equal(T.obs_label[0], 1);
+}
+
 /* one candidate frame: the points given, all unlabeled */
 static void cand_frame(const sk_vec3_t *z, uint32_t n, int64_t t_us)
 {
@@ -396,6 +484,7 @@ int main(void)
         cmocka_unit_test(test_pred_optimal_not_greedy),
         cmocka_unit_test(test_pred_unbalanced),
         cmocka_unit_test(test_stage_skeleton),
+        cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_candidates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

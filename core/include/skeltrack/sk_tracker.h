@@ -120,6 +120,8 @@ typedef struct {
     uint8_t segment;           /* zeta_t(m) */
     uint8_t seen_last;         /* labeled in the previous frame */
     uint8_t n_alt;
+    uint8_t move_to;           /* the neighbour its point sat on after the last solves ... */
+    uint8_t move_run;          /* ... in this many frames in a row (sk_label_move_check) */
     uint32_t unseen_frames;
     uint32_t seen_frames;
     sk_vec3_t pos_m;           /* last observed world position */
@@ -162,6 +164,7 @@ typedef struct {
     uint32_t solver_noconv;
     uint32_t outliers_dropped;
     uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
+    uint32_t labels_moved;     /* labels moved to a neighbouring marker of their segment after the solve */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
     uint32_t reacquisitions;   /* frames where the body was found again by ICP of the skeleton */
