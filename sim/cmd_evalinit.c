@@ -40,10 +40,108 @@ static void usage(FILE *f)
             "usage: skeltrack eval-init --model M --method kmeans|tpose|posedb [--posedb DB] [--window N] --in REC --truth TRUTH.csv\n"
             "                           [--every N] [--max-frames N] [--seed N] [--report REPORT.json] [--quiet]\n"
             "                           [--per-frame]   (a line per evaluated frame, hoof errors)\n"
+            "                           [--frames F,F,...]   (exactly these frames, instead of every N-th)\n"
+            "                           [--index DB.csv --exclude-source NAME [--exclude-s W]]   (Table I protocol:\n"
+            "                           per test frame at time t the database without NAME's poses within t +- W s,\n"
+            "                           W default 2; the index is `posedb build --index`, NAME e.g. synth:walk:750)\n"
             "                           [--up auto|x|y|z|-x|-y|-z]   (up axis of the recording; auto detects it)\n"
             "Runs the initialization alone on every N-th frame (fresh tracker, shuffled points) and\n"
             "prints the Table II row: frames whose initial skeleton is within 3/5/7/10 cm of the truth\n"
             "(mean of the four hoof joints for the sheep, of all joints otherwise); failed = declined.\n");
+}
+
+/* The host-side index of a database (posedb build --index): per pose whether
+ * it comes from the excluded source, and its time there. */
+typedef struct {
+    long n;
+    unsigned char *self;
+    float *t;
+} ei_index_t;
+
+static int index_read(const char *path, const char *source, ei_index_t *ix, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "r");
+    char line[512];
+    long cap = 0;
+    memset(ix, 0, sizeof *ix);
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot open", path);
+        return -1;
+    }
+    if (!fgets(line, sizeof line, f) || strncmp(line, "pose,source,t_s", 15) != 0) {
+        fclose(f);
+        snprintf(err, errlen, "%s: not a pose-database index (header pose,source,t_s)", path);
+        return -1;
+    }
+    while (fgets(line, sizeof line, f)) {
+        char *c1 = strchr(line, ','), *c2;
+        long k;
+        if (!c1) continue;
+        c2 = strrchr(line, ',');
+        if (c2 == c1) continue;
+        k = strtol(line, NULL, 10);
+        if (k != ix->n) {
+            fclose(f);
+            snprintf(err, errlen, "%s: pose %ld out of order", path, k);
+            return -1;
+        }
+        if (ix->n == cap) {
+            long nc = cap ? cap * 2 : 65536;
+            unsigned char *ns = realloc(ix->self, (size_t)nc);
+            float *nt;
+            if (!ns) { fclose(f); snprintf(err, errlen, "out of memory"); return -1; }
+            ix->self = ns;
+            nt = realloc(ix->t, (size_t)nc * sizeof(float));
+            if (!nt) { fclose(f); snprintf(err, errlen, "out of memory"); return -1; }
+            ix->t = nt;
+            cap = nc;
+        }
+        *c2 = 0;
+        ix->self[ix->n] = (unsigned char)(strcmp(c1 + 1, source) == 0);
+        ix->t[ix->n] = strtof(c2 + 1, NULL);
+        ix->n++;
+    }
+    fclose(f);
+    return 0;
+}
+
+static void put_u32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+/* The database without the excluded source's poses within +-w s of t: the
+ * records copied into out (as large as the full database), the header's pose
+ * count and checksums rewritten. Returns the size, 0 when nothing is left. */
+static size_t db_exclude(const uint8_t *full, const ei_index_t *ix, uint32_t rec_bytes, double t, double w,
+                         uint8_t *out, long *n_out)
+{
+    long i, n = 0;
+    for (i = 0; i < ix->n; i++) {
+        if (ix->self[i] && fabs((double)ix->t[i] - t) <= w) continue;
+        memcpy(out + SK_POSEDB_HEADER_BYTES + (size_t)n * rec_bytes,
+               full + SK_POSEDB_HEADER_BYTES + (size_t)i * rec_bytes, rec_bytes);
+        n++;
+    }
+    *n_out = ix->n - n;
+    if (n == 0) return 0;
+    memcpy(out, full, SK_POSEDB_HEADER_BYTES);
+    put_u32(out + 40, (uint32_t)n);
+    put_u32(out + 56, sk_posedb_crc32(0U, out + SK_POSEDB_HEADER_BYTES, (size_t)n * rec_bytes));
+    put_u32(out + 60, sk_posedb_crc32(0U, out, 60));
+    return SK_POSEDB_HEADER_BYTES + (size_t)n * rec_bytes;
+}
+
+static int in_list(const long *v, int n, long f)
+{
+    int i;
+    for (i = 0; i < n; i++) {
+        if (v[i] == f) return 1;
+    }
+    return 0;
 }
 
 static double now_us(void)
@@ -85,9 +183,17 @@ int cmd_evalinit(int argc, char **argv)
     sk_posedb_stats_t pdb_sum;
     long pdb_window = 0;
     double pdb_pre_ms = 0.0;
+    const char *index_path = NULL, *excl_src = NULL;
+    double excl_w = 2.0;
+    ei_index_t ix;
+    uint8_t *pdb_full = NULL;
+    uint32_t pdb_rec_bytes = 0;
+    static long frame_list[4096];
+    int n_frame_list = 0;
 
     memset(&rec, 0, sizeof rec);
     memset(&truth, 0, sizeof truth);
+    memset(&ix, 0, sizeof ix);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -115,6 +221,28 @@ int cmd_evalinit(int argc, char **argv)
         else if (!strcmp(a, "--truth")) truth_path = v;
         else if (!strcmp(a, "--report")) report = v;
         else if (!strcmp(a, "--posedb")) posedb_path = v;
+        else if (!strcmp(a, "--index")) index_path = v;
+        else if (!strcmp(a, "--exclude-source")) excl_src = v;
+        else if (!strcmp(a, "--exclude-s")) {
+            char *e;
+            excl_w = strtod(v, &e);
+            if (*e || !(excl_w >= 0.0 && excl_w <= 1e6)) { cli_error("eval-init: bad --exclude-s '%s' (seconds >= 0)", v); return 2; }
+        }
+        else if (!strcmp(a, "--frames")) {
+            const char *q = v;
+            n_frame_list = 0;
+            while (*q) {
+                char *e;
+                long fv = strtol(q, &e, 10);
+                if (e == q || fv < 0 || n_frame_list >= (int)(sizeof frame_list / sizeof frame_list[0])) {
+                    cli_error("eval-init: bad --frames '%s' (F,F,... frame numbers >= 0, at most 4096)", v);
+                    return 2;
+                }
+                frame_list[n_frame_list++] = fv;
+                q = *e == ',' ? e + 1 : e;
+                if (*e && *e != ',') { cli_error("eval-init: bad --frames '%s'", v); return 2; }
+            }
+        }
         else if (!strcmp(a, "--window")) {
             if (sim_parse_long(v, 1, SK_INIT_WINDOW, &pdb_window) != 0) { cli_error("eval-init: bad --window '%s' (1..%u)", v, SK_INIT_WINDOW); return 2; }
         }
@@ -169,6 +297,36 @@ int cmd_evalinit(int argc, char **argv)
             free(pdb_buf);
             return 1;
         }
+        if ((index_path != NULL) != (excl_src != NULL)) {
+            cli_error("eval-init: --index and --exclude-source go together");
+            free(pdb_buf);
+            return 2;
+        }
+        if (index_path) {
+            if (index_read(index_path, excl_src, &ix, err, sizeof err) != 0) {
+                cli_error("%s", err);
+                free(pdb_buf);
+                return 1;
+            }
+            if (ix.n != (long)g_t.pdb.db.n_poses) {
+                cli_error("%s: %ld poses, the database %u (not its index)", index_path, ix.n, g_t.pdb.db.n_poses);
+                free(pdb_buf);
+                free(ix.self);
+                free(ix.t);
+                return 1;
+            }
+            pdb_rec_bytes = g_t.pdb.db.record_bytes;
+            pdb_full = pdb_buf;
+            pdb_buf = malloc(pdb_len);
+            if (!pdb_buf) {
+                cli_error("eval-init: out of memory");
+                free(pdb_full);
+                return 1;
+            }
+        }
+    } else if (index_path || excl_src) {
+        cli_error("eval-init: --index/--exclude-source need --method posedb");
+        return 2;
     }
     if (rec_read_any(in, &rec, err, sizeof err) != 0) {
         cli_error("%s: %s", in, sim_reason(in, err, "cannot read"));
@@ -200,17 +358,27 @@ int cmd_evalinit(int argc, char **argv)
     if (max_frames > 0 && max_frames < nf) nf = max_frames;
     xyz = malloc(sizeof(float) * 3 * (size_t)(rec.n_points + 1));
     order = malloc(sizeof(int) * (size_t)(rec.n_points + 1));
-    times = malloc(sizeof(double) * (size_t)(nf / every + 2));
-    errs = malloc(sizeof(double) * (size_t)(nf / every + 2));
+    times = malloc(sizeof(double) * (size_t)(nf / every + 2 + n_frame_list));
+    errs = malloc(sizeof(double) * (size_t)(nf / every + 2 + n_frame_list));
     if (!xyz || !order || !times || !errs) {
         cli_error("eval-init: out of memory");
         goto done;
     }
     rng = seed * 0x9E3779B97F4A7C15ULL + 1;
-    for (f = 0; f < nf; f += every) {
+    for (f = 0; f < nf; f += n_frame_list > 0 ? 1 : every) {
         sk_frame_t fr;
         int n = 0;
         double t0, t1;
+        long n_excl = 0;
+        if (n_frame_list > 0 && !in_list(frame_list, n_frame_list, f)) continue;
+        if (pdb_full) {
+            double tf = truth.time_s ? truth.time_s[f] : (double)f / (rec.rate_hz > 0.0 ? rec.rate_hz : 100.0);
+            pdb_len = db_exclude(pdb_full, &ix, pdb_rec_bytes, tf, excl_w, pdb_buf, &n_excl);
+            if (pdb_len == 0) {
+                cli_error("eval-init: frame %ld: every pose of the database is excluded", f);
+                goto done;
+            }
+        }
         if (sk_tracker_init(&g_t, &prm, &model) != SK_OK) {
             cli_error("the model does not validate");
             goto done;
@@ -283,14 +451,14 @@ int cmd_evalinit(int argc, char **argv)
                 d /= nd;
                 for (i = 0; i < EI_NT; i++) within[i] += d < thr[i];
                 errs[en++] = d;
-                if (per_frame) printf("frame %ld n %d err %.4f h %.3f rms %.4f\n", f, n, d, g_t.model.height_m, g_t.iw.best_rms_m);
+                if (per_frame) printf("frame %ld n %d err %.4f h %.3f rms %.4f ms %.1f excluded %ld\n", f, n, d, g_t.model.height_m, g_t.iw.best_rms_m, times[n_eval], n_excl);
                 esum += d;
             } else {
                 n_failed++;
             }
         } else {
             n_failed++;
-            if (per_frame) printf("frame %ld n %d declined rms %.4f\n", f, n, g_t.iw.best_rms_m);
+            if (per_frame) printf("frame %ld n %d declined rms %.4f ms %.1f excluded %ld\n", f, n, g_t.iw.best_rms_m, times[n_eval], n_excl);
         }
         n_eval++;
     }
@@ -366,6 +534,9 @@ done:
     free(times);
     free(errs);
     free(pdb_buf);
+    free(pdb_full);
+    free(ix.self);
+    free(ix.t);
     jcsv_free(&truth);
     rec_free(&rec);
     return rc;

@@ -31,7 +31,7 @@ typedef struct {
 static void usage_build(FILE *f)
 {
     fprintf(f,
-            "usage: skeltrack posedb build --model M --out DB.skdb [sources...] [--thin DEG] [--quiet]\n"
+            "usage: skeltrack posedb build --model M --out DB.skdb [sources...] [--thin DEG] [--stride K] [--index FILE.csv] [--quiet]\n"
             "sources (any number, in order; at least one):\n"
             "  --from-synth MOTION[,MOTION...]  synthetic motion (skeltrack synth --motion), for every seed\n"
             "      --seeds A-B|A,B,...          seeds of the synthetic sources (default 601-602)\n"
@@ -44,6 +44,9 @@ static void usage_build(FILE *f)
             "  --from-gait G[,G...]             any quadruped model: a generic gait (walk, trot, bound, stand)\n"
             "                                   from segment roles and limb levels, per seed (--seconds, --rate)\n"
             "  --drop-s A:B                     leave out seconds [A, B) of the source before it (repeatable)\n"
+            "--stride K: keep only every K-th pose offered, over all sources in order (the paper's every fifth).\n"
+            "--index FILE.csv: also write `pose,source,t_s` per kept pose (source synth:MOTION:SEED, bvh:FILE,\n"
+            "joints:FILE, db:FILE, limits:SEED, gait:G:SEED; t_s its time in the source) for eval-init --index.\n"
             "--thin DEG: a pose whose every segment rotation is within DEG of a kept pose (and root\n"
             "height within 0.25*DEG(rad) model heights) is a near-duplicate and left out (default 4; 0 keeps all).\n");
 }
@@ -59,6 +62,13 @@ static double now_s(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* The file name of a path (the index names sources by it). */
+static const char *base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
 }
 
 static int parse_seeds(const char *s, unsigned long long *out, int cap)
@@ -92,8 +102,10 @@ static int pdb_cmd_build(int argc, char **argv)
     static unsigned long long seeds[PDB_MAX_SEEDS];
     static sk_model_t model;
     static pdbb_t b;
-    const char *model_name = NULL, *out = NULL;
+    const char *model_name = NULL, *out = NULL, *index_path = NULL;
+    char name[PDBB_NAME_LEN];
     int n_src = 0, n_seeds = 0, quiet = 0, i, k;
+    long stride = 1;
     double thin = 4.0, seconds = 30.0, rate = -1.0, t0;
     char err[512];
     n_seeds = parse_seeds("601-602", seeds, PDB_MAX_SEEDS);
@@ -105,6 +117,11 @@ static int pdb_cmd_build(int argc, char **argv)
         else if (!strcmp(a, "--quiet")) { quiet = 1; }
         else if (!strcmp(a, "--model")) { NEEDV; model_name = v; }
         else if (!strcmp(a, "--out")) { NEEDV; out = v; }
+        else if (!strcmp(a, "--index")) { NEEDV; index_path = v; }
+        else if (!strcmp(a, "--stride")) {
+            NEEDV;
+            if (sim_parse_long(v, 1, 1000000L, &stride) != 0) { cli_error("posedb build: bad --stride '%s' (1..1000000)", v); return 2; }
+        }
         else if (!strcmp(a, "--thin")) {
             char *e;
             NEEDV;
@@ -172,6 +189,7 @@ static int pdb_cmd_build(int argc, char **argv)
         cli_error("posedb build: %s", err);
         return 2;
     }
+    b.stride = stride;
     t0 = now_s();
     for (i = 0; i < n_src; i++) {
         long before = b.n, off = b.offered;
@@ -181,6 +199,8 @@ static int pdb_cmd_build(int argc, char **argv)
             snprintf(list, sizeof list, "%s", src[i].arg);
             for (tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
                 for (k = 0; k < n_seeds; k++) {
+                    snprintf(name, sizeof name, "synth:%s:%llu", tok, seeds[k]);
+                    if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
                     if (pdbb_add_synth(&b, model_name, tok, (uint64_t)seeds[k], seconds, rate, &src[i].drop, err,
                                        sizeof err) != 0) {
                         cli_error("posedb build: synth %s seed %llu: %s", tok, seeds[k], err);
@@ -190,6 +210,8 @@ static int pdb_cmd_build(int argc, char **argv)
                 }
             }
         } else if (src[i].kind == SRC_BVH) {
+            snprintf(name, sizeof name, "bvh:%s", base_name(src[i].arg));
+            if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
             if (pdbb_add_bvh(&b, model_name, src[i].arg, rate, &src[i].drop, err, sizeof err) != 0) {
                 cli_error("%s: %s", src[i].arg, sim_reason(src[i].arg, err, "cannot retarget"));
                 pdbb_free(&b);
@@ -197,6 +219,8 @@ static int pdb_cmd_build(int argc, char **argv)
             }
         } else if (src[i].kind == SRC_LIMITS) {
             for (k = 0; k < n_seeds; k++) {
+                snprintf(name, sizeof name, "limits:%llu", seeds[k]);
+                if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
                 if (pdbb_add_limits(&b, strtol(src[i].arg, NULL, 10), (uint64_t)seeds[k], err, sizeof err) != 0) {
                     cli_error("posedb build: --from-limits: %s", err);
                     pdbb_free(&b);
@@ -209,6 +233,8 @@ static int pdb_cmd_build(int argc, char **argv)
             snprintf(list, sizeof list, "%s", src[i].arg);
             for (tok = strtok_r(list, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
                 for (k = 0; k < n_seeds; k++) {
+                    snprintf(name, sizeof name, "gait:%s:%llu", tok, seeds[k]);
+                    if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
                     if (pdbb_add_gait(&b, tok, (uint64_t)seeds[k], seconds, rate, err, sizeof err) != 0) {
                         cli_error("posedb build: --from-gait %s: %s", tok, err);
                         pdbb_free(&b);
@@ -217,12 +243,16 @@ static int pdb_cmd_build(int argc, char **argv)
                 }
             }
         } else if (src[i].kind == SRC_DB) {
+            snprintf(name, sizeof name, "db:%s", base_name(src[i].arg));
+            if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
             if (pdbb_add_db(&b, src[i].arg, err, sizeof err) != 0) {
                 cli_error("%s", err);
                 pdbb_free(&b);
                 return 1;
             }
         } else {
+            snprintf(name, sizeof name, "joints:%s", base_name(src[i].arg));
+            if (pdbb_source(&b, name) != 0) { cli_error("posedb build: out of memory"); pdbb_free(&b); return 1; }
             if (pdbb_add_joints(&b, src[i].arg, &src[i].drop, err, sizeof err) != 0) {
                 cli_error("%s: %s", src[i].arg, sim_reason(src[i].arg, err, "cannot read"));
                 pdbb_free(&b);
@@ -237,6 +267,11 @@ static int pdb_cmd_build(int argc, char **argv)
         }
     }
     if (pdbb_write(&b, out, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        pdbb_free(&b);
+        return 1;
+    }
+    if (index_path && pdbb_write_index(&b, index_path, err, sizeof err) != 0) {
         cli_error("%s", err);
         pdbb_free(&b);
         return 1;

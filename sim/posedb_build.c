@@ -44,7 +44,47 @@ int pdbb_init(pdbb_t *b, const sk_model_t *model, double thin_deg, char *err, si
     b->thin_rad = thin_deg * 3.14159265358979 / 180.0;
     b->thin_h = 0.25 * b->thin_rad; /* 5 deg: 2.2 % of the height, ~4 cm */
     b->rec_bytes = SK_POSEDB_RECORD_BYTES(model->n_segments);
+    b->cur_src = -1;
+    b->cur_t = -1.0;
     return 0;
+}
+
+int pdbb_source(pdbb_t *b, const char *name)
+{
+    if (b->n_names == b->cap_names) {
+        int nc = b->cap_names > 0 ? b->cap_names * 2 : 64;
+        char (*nn)[PDBB_NAME_LEN] = realloc(b->names, (size_t)nc * sizeof *nn);
+        if (!nn) return -1;
+        b->names = nn;
+        b->cap_names = nc;
+    }
+    snprintf(b->names[b->n_names], PDBB_NAME_LEN, "%s", name);
+    {
+        /* the index is a CSV: no commas or line breaks in a name */
+        char *c;
+        for (c = b->names[b->n_names]; *c; c++) {
+            if (*c == ',' || *c == '\n' || *c == '\r') *c = '_';
+        }
+    }
+    b->cur_src = b->n_names++;
+    b->cur_t = -1.0;
+    return 0;
+}
+
+int pdbb_write_index(const pdbb_t *b, const char *path, char *err, size_t errlen)
+{
+    FILE *f = fopen(path, "w");
+    long i;
+    if (!f) {
+        sim_err(err, errlen, "%s: cannot write (%s)", path, strerror(errno));
+        return -1;
+    }
+    fputs("pose,source,t_s\n", f);
+    for (i = 0; i < b->n; i++) {
+        int s = b->src[i];
+        fprintf(f, "%ld,%s,%.4f\n", i, s >= 0 && s < b->n_names ? b->names[s] : "-", (double)b->ts[i]);
+    }
+    return sim_close_written(f, path, err, errlen);
 }
 
 void pdbb_free(pdbb_t *b)
@@ -52,9 +92,16 @@ void pdbb_free(pdbb_t *b)
     free(b->rec);
     free(b->qf);
     free(b->hf);
+    free(b->src);
+    free(b->ts);
+    free(b->names);
     b->rec = NULL;
     b->qf = NULL;
     b->hf = NULL;
+    b->src = NULL;
+    b->ts = NULL;
+    b->names = NULL;
+    b->n_names = b->cap_names = 0;
     b->n = b->cap = 0;
 }
 
@@ -65,6 +112,8 @@ static int grow(pdbb_t *b)
     uint8_t *r = realloc(b->rec, (size_t)nc * b->rec_bytes);
     float *q;
     float *h;
+    int *si;
+    float *ti;
     if (!r) return -1;
     b->rec = r;
     q = realloc(b->qf, (size_t)nc * ns * 4 * sizeof(float));
@@ -73,6 +122,12 @@ static int grow(pdbb_t *b)
     h = realloc(b->hf, (size_t)nc * sizeof(float));
     if (!h) return -1;
     b->hf = h;
+    si = realloc(b->src, (size_t)nc * sizeof(int));
+    if (!si) return -1;
+    b->src = si;
+    ti = realloc(b->ts, (size_t)nc * sizeof(float));
+    if (!ti) return -1;
+    b->ts = ti;
     b->cap = nc;
     return 0;
 }
@@ -124,6 +179,10 @@ int pdbb_add(pdbb_t *b, const sk_model_t *scaled, const sk_pose_t *pose)
     float q[4 * SK_MAX_SEGMENTS];
     float h;
     b->offered++;
+    if (b->stride > 1 && (b->offered - 1) % b->stride != 0) {
+        b->thinned++;
+        return 0;
+    }
     if (scaled->n_segments != b->model.n_segments ||
         sk_posedb_record_write(rec, sizeof rec, scaled, pose) != SK_OK) {
         b->rejected++;
@@ -138,6 +197,8 @@ int pdbb_add(pdbb_t *b, const sk_model_t *scaled, const sk_pose_t *pose)
     memcpy(b->rec + (size_t)b->n * b->rec_bytes, rec, b->rec_bytes);
     memcpy(b->qf + (size_t)b->n * b->model.n_segments * 4, q, sizeof(float) * 4 * b->model.n_segments);
     b->hf[b->n] = h;
+    b->src[b->n] = b->cur_src;
+    b->ts[b->n] = (float)b->cur_t;
     b->n++;
     return 1;
 }
@@ -157,6 +218,7 @@ static int add_synth_result(pdbb_t *b, const synth_result_t *r, const pdbb_drop_
     long f;
     for (f = 0; f < r->n_frames; f++) {
         if (dropped(drop, (double)f / r->rate_hz)) continue;
+        b->cur_t = (double)f / r->rate_hz;
         if (pdbb_add(b, &r->model, &r->poses[f]) < 0) {
             sim_err(err, errlen, "out of memory");
             return -1;
@@ -288,6 +350,7 @@ int pdbb_add_joints(pdbb_t *b, const char *path, const pdbb_drop_t *drop, char *
     for (f = 0; f < J.n_frames; f++) {
         double rms = 1.0;
         if (dropped(drop, J.time_s ? J.time_s[f] : (double)f)) continue;
+        b->cur_t = J.time_s ? J.time_s[f] : (double)f;
         if (have) {
             sk_pose_t p2 = pose;
             if (fit_row_warm(&scaled, &J, f, col, &p2, &rms) == 0 && rms < 0.03) pose = p2;
@@ -567,6 +630,7 @@ int pdbb_add_gait(pdbb_t *b, const char *kind, uint64_t seed, double seconds, do
         uint32_t s;
         double t = (double)f / rate;
         double body = 2.0 * 3.14159265358979 * stride_hz * t;
+        b->cur_t = t;
         /* head and spine wander slowly (looking about, sniffing, grazing) */
         head_p += gen_range(&g, -0.02, 0.02) - 0.01 * head_p;
         head_y += gen_range(&g, -0.02, 0.02) - 0.01 * head_y;

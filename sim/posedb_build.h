@@ -18,6 +18,7 @@
 #include "skeltrack/sk_skeleton.h"
 
 #define PDBB_MAX_DROPS 64
+#define PDBB_NAME_LEN 160
 
 typedef struct {
     sk_model_t model;    /* the (reference) model the database is for */
@@ -29,6 +30,17 @@ typedef struct {
     float *hf;           /* n root heights / model height */
     long n, cap;
     long offered, thinned, rejected;
+    /* host-side index (`posedb build --index`): per kept pose the source it
+     * came from and its time in that source, so that a tool can leave out a
+     * source's poses near a test frame without rebuilding (eval-init
+     * --index/--exclude-source). Not part of the database format. */
+    int *src;            /* n source ids (into names) */
+    float *ts;           /* n times in the source, s (-1: none) */
+    char (*names)[PDBB_NAME_LEN];
+    int n_names, cap_names;
+    long stride;         /* > 1: keep only every stride-th pose offered (before thinning) */
+    int cur_src;         /* source of the poses being added (-1 none) */
+    double cur_t;        /* time of the pose being added */
 } pdbb_t;
 
 /* Time ranges [a, b) in seconds of a source that are left out. */
@@ -44,6 +56,13 @@ void pdbb_free(pdbb_t *b);
 /* One pose of the model scaled to some height (floor at z = 0).
  * Returns 1 kept, 0 thinned or unusable, -1 out of memory. */
 int pdbb_add(pdbb_t *b, const sk_model_t *scaled, const sk_pose_t *pose);
+
+/* Start a named source: the poses added next are tagged with it in the
+ * index (names: synth:MOTION:SEED, bvh:FILE, joints:FILE, db:FILE, ...).
+ * 0, or -1 out of memory. */
+int pdbb_source(pdbb_t *b, const char *name);
+/* Write the index: `pose,source,t_s` per kept pose, in database order. */
+int pdbb_write_index(const pdbb_t *b, const char *path, char *err, size_t errlen);
 
 /* Synthetic motion (skeltrack synth): model_arg as given to --model. */
 int pdbb_add_synth(pdbb_t *b, const char *model_arg, const char *motion, uint64_t seed, double seconds,
