@@ -19,6 +19,7 @@
 #   S [build/skeltrack]  OUT [build/tablei/<model>]  DATA [../shared/data]
 #   SEEDS [human 750-759, sheep 750-752]  SEC [human 20, sheep 10] (seconds a recording)
 #   STRIDE [1] keep every STRIDE-th pose (5: the paper's "every fifth")
+#   PARTS [synthetic bvh real] which test frames to evaluate
 #   EXCL [2] seconds either side of a test frame left out of its recording
 #   TRUTH [best] real recordings: `tpose` = tracked from the standing start (track --init
 #         tpose); `best` = tracked twice, from the standing start and from the
@@ -37,6 +38,7 @@ DATA=${DATA:-../shared/data}
 STRIDE=${STRIDE:-1}
 EXCL=${EXCL:-2}
 TRUTH=${TRUTH:-best}
+PARTS=${PARTS:-synthetic bvh real}
 TRUTH_DB=${TRUTH_DB:-$(dirname "$S")/posedb/human.skdb}
 case "$MODEL" in
 human) SEEDS=${SEEDS:-750-759}; SECONDS_=${SEC:-20}
@@ -117,7 +119,9 @@ t_db=$(date +%s)
 # ---- test frames ----------------------------------------------------------
 FR=$OUT/frames_s$STRIDE.txt
 : >"$FR"
+: >"$FR.own"
 evalf() { # class name rec truth source frames
+    [[ " $PARTS " == *" $1 "* ]] || return 0
     "$S" eval-init --model "$MODEL" --method posedb --posedb "$DB" --in "$3" --truth "$4" \
         --index "$DB.csv" --exclude-source "$5" --exclude-s "$EXCL" --frames "$6" --per-frame --quiet |
         awk -v c="$1" -v n="$2" '/^frame /{ e = "declined"; ms = "";
@@ -150,6 +154,16 @@ if [ "$MODEL" = human ]; then
                   print v[a] "," v[b] "," v[c] } }')
         [ -n "$fl" ] || continue
         evalf real "$n" "$f" "$j" "joints:real_$n.joints.csv" "$fl"
+        # diagnostic: the same frames with a database of this recording's own
+        # poses only, the test frame's included: can a start that fits the
+        # markers reach the tracked "truth" at all?
+        if [ "${OWN:-1}" = 1 ] && [[ " $PARTS " == *" real "* ]]; then
+            "$S" posedb build --model human --thin 0 --from-joints "$j" --out "$OUT/own.skdb" --quiet
+            "$S" eval-init --model human --method posedb --posedb "$OUT/own.skdb" --in "$f" --truth "$j" \
+                --frames "$fl" --per-frame --quiet |
+                awk -v n="$n" '/^frame /{ e = "declined"; for (i = 1; i < NF; i++) if ($i == "err") e = $(i+1)
+                    print "own", n, $2, e }' >>"$FR.own"
+        fi
     done
 fi
 t_end=$(date +%s)
@@ -170,5 +184,10 @@ t_end=$(date +%s)
             sort -g "$OUT/.ms" | awk '{ v[NR] = $1 } END { printf " %9.1f %9.1f\n", v[int((NR+1)/2)], v[NR] }'
         fi
     done
+    if [ -s "$FR.own" ]; then
+        awk '{ n++; e = $4 + 0; if ($4 == "declined") e = 9; a += e < 0.05; d += e < 0.10 }
+            END { printf "diagnostic, real frames with a database of their own recording only (test pose included):\n"
+                  printf "  %d frames, %.2f%% within 5 cm, %.2f%% within 10 cm (frames_s*.txt.own)\n", n, 100*a/n, 100*d/n }' "$FR.own"
+    fi
 } | tee "$OUT/summary_s$STRIDE.txt"
 rm -f "$OUT/.ms"
