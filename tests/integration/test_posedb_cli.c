@@ -3,7 +3,9 @@
  * from synthetic motion, `posedb info` (and its refusals: another model, a
  * truncated or corrupted file), a short `track --init posedb` and
  * `eval-init --method posedb` (Table I measure) on a synthetic recording
- * whose seed is not in the database, and the one-line errors.
+ * whose seed is not in the database, the Table I protocol's index and
+ * exclusion (posedb build --index/--stride, eval-init --frames/--index/
+ * --exclude-source), and the one-line errors.
  *
  * The binary is $BUILD/skeltrack (BUILD defaults to "build"). Thresholds:
  * the database is small (two motions, one seed, 8 s) so the walk test
@@ -239,6 +241,75 @@ static void test_evalinit_posedb(void **state)
     }
 }
 
+/* The Table I protocol's pieces: posedb build --index/--stride and eval-init
+ * --frames/--index/--exclude-source (the exclusion is a host-side filter of
+ * the database, docs/posedb.md section 6). The database holds exactly the
+ * test recording's poses (walk, seed 733, 3 s at 100 Hz, thin 0). */
+static void test_index_exclude(void **state)
+{
+    char args[3000];
+    char idx[700];
+    char pdb[700];
+    const char *p;
+    double err;
+    (void)state;
+    snprintf(idx, sizeof idx, "%s/own.csv", td_tmpdir());
+    snprintf(pdb, sizeof pdb, "%s/own.skdb", td_tmpdir());
+    snprintf(args, sizeof args,
+             "posedb build --model human --from-synth walk --seeds 733 --seconds 3 --thin 0 --index '%s' --out '%s'", idx,
+             pdb);
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("poses"), 300);
+    td_read_all(idx, out_buf, sizeof out_buf);
+    assert_int_equal(td_count_lines(out_buf), 301);
+    assert_non_null(strstr(out_buf, "pose,source,t_s\n0,synth:walk:733,0.0000\n1,synth:walk:733,0.0100\n"));
+    assert_non_null(strstr(out_buf, "\n299,synth:walk:733,2.9900\n"));
+    /* every fifth */
+    snprintf(args, sizeof args, "posedb build --model human --from-synth walk --seeds 733 --seconds 3 --thin 0 --stride 5 --out '%s/s5.skdb'",
+             td_tmpdir());
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("poses"), 60);
+    /* nothing excluded: the test frame's own pose is there, the start finds it */
+    snprintf(args, sizeof args,
+             "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --frames 150,210 --per-frame "
+             "--index '%s' --exclude-source synth:walk:999",
+             pdb, rec_path, truth_path, idx);
+    assert_int_equal(run(args), 0);
+    assert_int_equal((int)field("frames_evaluated"), 2);
+    assert_non_null(strstr(out_buf, "\nframe 150 "));
+    p = strstr(out_buf, "\nframe 210 ");
+    assert_non_null(p);
+    assert_non_null(strstr(p, " excluded 0\n"));
+    assert_int_equal(sscanf(strstr(p, " err ") + 5, "%lf", &err), 1);
+    assert_true(err < 0.03); /* measured 1.2 cm (frame 150: 5.0 cm, a 1.4 % taller fit) */
+    /* +-1 s of t = 1.5 s: frames 50..250 left out, 201 poses */
+    snprintf(args, sizeof args,
+             "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --frames 150 --per-frame "
+             "--index '%s' --exclude-source synth:walk:733 --exclude-s 1",
+             pdb, rec_path, truth_path, idx);
+    assert_int_equal(run(args), 0);
+    assert_non_null(strstr(out_buf, " excluded 201\n"));
+    assert_int_equal((int)field("posedb_poses"), 99);
+    /* everything excluded, an index of another database, half the options */
+    snprintf(args, sizeof args,
+             "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --frames 150 "
+             "--index '%s' --exclude-source synth:walk:733 --exclude-s 10",
+             pdb, rec_path, truth_path, idx);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "every pose of the database is excluded"));
+    snprintf(args, sizeof args,
+             "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --index '%s' --exclude-source x",
+             db_path, rec_path, truth_path, idx);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "not its index"));
+    snprintf(args, sizeof args, "eval-init --model human --method posedb --posedb '%s' --in '%s' --truth '%s' --index '%s'",
+             pdb, rec_path, truth_path, idx);
+    assert_int_equal(run(args), 2);
+    assert_int_equal(run("eval-init --model human --method posedb --in x.c3d --truth x.csv --frames 1,x"), 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -247,6 +318,7 @@ int main(void)
         cmocka_unit_test(test_track_posedb),
         cmocka_unit_test(test_evalinit_posedb),
         cmocka_unit_test(test_build_any_model),
+        cmocka_unit_test(test_index_exclude),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
