@@ -20,6 +20,7 @@
 #   SEEDS [human 750-759, sheep 750-752]  SEC [human 20, sheep 10] (seconds a recording)
 #   STRIDE [1] keep every STRIDE-th pose (5: the paper's "every fifth")
 #   PARTS [synthetic bvh real] which test frames to evaluate
+#   WINDOW [1] eval-init --window: candidates tracked over this many frames (paper IV-A)
 #   EXCL [2] seconds either side of a test frame left out of its recording
 #   TRUTH [best] real recordings: `tpose` = tracked from the standing start (track --init
 #         tpose); `best` = tracked twice, from the standing start and from the
@@ -39,6 +40,7 @@ STRIDE=${STRIDE:-1}
 EXCL=${EXCL:-2}
 TRUTH=${TRUTH:-best}
 PARTS=${PARTS:-synthetic bvh real}
+WINDOW=${WINDOW:-1}
 TRUTH_DB=${TRUTH_DB:-$(dirname "$S")/posedb/human.skdb}
 case "$MODEL" in
 human) SEEDS=${SEEDS:-750-759}; SECONDS_=${SEC:-20}
@@ -123,7 +125,7 @@ FR=$OUT/frames_s$STRIDE.txt
 evalf() { # class name rec truth source frames
     [[ " $PARTS " == *" $1 "* ]] || return 0
     "$S" eval-init --model "$MODEL" --method posedb --posedb "$DB" --in "$3" --truth "$4" \
-        --index "$DB.csv" --exclude-source "$5" --exclude-s "$EXCL" --frames "$6" --per-frame --quiet |
+        --index "$DB.csv" --exclude-source "$5" --exclude-s "$EXCL" --window "$WINDOW" --frames "$6" --per-frame --quiet |
         awk -v c="$1" -v n="$2" '/^frame /{ e = "declined"; ms = "";
             for (i = 1; i < NF; i++) { if ($i == "err") e = $(i+1); if ($i == "ms") ms = $(i+1) }
             print c, n, $2, e, ms }' >>"$FR"
