@@ -480,6 +480,8 @@ int cmd_evalinit(int argc, char **argv)
             if (en > 0) printf("error_mean_m: %.5f\nerror_p95_m: %.5f\n", esum / en, eval_percentile(errs, en, 95.0));
             if (pdb_buf) {
                 printf("posedb_window: %u\n", prm.init_window);
+                /* RAM of the start beyond the database: its work area, inside the tracker */
+                printf("posedb_work_bytes: %zu\ntracker_bytes: %zu\n", sizeof g_t.pdb, sizeof g_t);
                 printf("posedb_poses: %u\nposedb_per_start: placements %.0f, pruned_height %.0f, pruned_bound %.0f, "
                        "pruned_occupied %.0f, scored %.0f, refined %.0f\n", g_t.pdb.db.n_poses,
                        (double)pdb_sum.placements / n_eval, (double)pdb_sum.pruned_height / n_eval,

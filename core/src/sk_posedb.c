@@ -397,8 +397,8 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_REACH_K 4.0f          /* sqrt(-2 PDB_LOG_FLOOR): beyond r + K sigma L is at the floor */
 #define PDB_EMPTY_PENALTY 1.5f    /* per segment that no point rides, log units */
 #define PDB_MIN_OCCUPIED 0.5f     /* share of segments that must get a point */
-#define PDB_H_MIN 0.80f           /* plausible subject heights, times the model's */
-#define PDB_H_MAX 1.22f
+#define PDB_H_MIN 0.70f           /* plausible subject heights, times the model's */
+#define PDB_H_MAX 1.35f
 #define PDB_EXT_RATIO 0.97f       /* marker extent of a cloud / bone extent of its pose */
 #define PDB_ANISO 2.0f            /* eigenvalue ratio under which an axis is ambiguous */
 #define PDB_SEED_STRIDE 16U       /* the seeding pass takes every 16th pose */
