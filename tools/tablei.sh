@@ -31,6 +31,9 @@
 # Test frames (deterministic): synthetic recordings at 1/4 and 3/4 of their length
 # (sheep: 0.15, 0.4, 0.65, 0.9); the BVH recording every 0.5 s; real recordings at
 # 1/6, 1/2, 5/6 of their tracked rows (the nearest row with a tracked skeleton).
+# Synthetic recordings are read with --up z (synth writes Z up): the automatic up-axis
+# detection turns some standing synthetic sheep (seed 752: stand, graze, headup,
+# headshake) on their side, and the tracker and the start with them.
 # Output: $OUT/frames.txt (one line per test frame), $OUT/summary.txt (the table).
 set -euo pipefail
 MODEL=${1:-human}
@@ -104,7 +107,7 @@ else
     for m in $MOTIONS; do for sd in $SEEDL; do
         r=$OUT/rec/synth_${m}_$sd
         [ -s "$r.joints.csv" ] || "$S" track --model sheep --init kmeans --in "$r.c3d" --joints "$r.joints.csv" \
-            --quiet >/dev/null
+            --up z --quiet >/dev/null
         SRC_ARGS+=(--from-joints "$r.joints.csv")
     done; done
 fi
@@ -122,9 +125,9 @@ t_db=$(date +%s)
 FR=$OUT/frames_s$STRIDE.txt
 : >"$FR"
 : >"$FR.own"
-evalf() { # class name rec truth source frames
+evalf() { # class name rec truth source frames [up axis]
     [[ " $PARTS " == *" $1 "* ]] || return 0
-    "$S" eval-init --model "$MODEL" --method posedb --posedb "$DB" --in "$3" --truth "$4" \
+    "$S" eval-init --model "$MODEL" --method posedb --posedb "$DB" --in "$3" --truth "$4" --up "${7:-auto}" \
         --index "$DB.csv" --exclude-source "$5" --exclude-s "$EXCL" --window "$WINDOW" --frames "$6" --per-frame --quiet |
         awk -v c="$1" -v n="$2" '/^frame /{ e = "declined"; ms = "";
             for (i = 1; i < NF; i++) { if ($i == "err") e = $(i+1); if ($i == "ms") ms = $(i+1) }
@@ -139,13 +142,13 @@ for m in $MOTIONS; do for sd in $SEEDL; do
         fl="$((nfr * 15 / 100)),$((nfr * 40 / 100)),$((nfr * 65 / 100)),$((nfr * 90 / 100))"
         src="joints:synth_${m}_$sd.joints.csv"
     fi
-    evalf synthetic "$m:$sd" "$r.c3d" "$r.csv" "$src" "$fl"
+    evalf synthetic "$m:$sd" "$r.c3d" "$r.csv" "$src" "$fl" z
 done; done
 if [ "$MODEL" = human ]; then
     if [ -s "$OUT/rec/bvh.csv" ]; then
         nfr=$(($(wc -l <"$OUT/rec/bvh.csv") - 1))
         fl=$(seq 50 50 $((nfr - 1)) | paste -sd,)
-        evalf bvh 131_01 "$OUT/rec/bvh.c3d" "$OUT/rec/bvh.csv" "bvh:131_01.bvh" "$fl"
+        evalf bvh 131_01 "$OUT/rec/bvh.c3d" "$OUT/rec/bvh.csv" "bvh:131_01.bvh" "$fl" z
     fi
     for f in "${REAL[@]}"; do
         n=$(basename "$f"); n=${n%.*}
