@@ -40,6 +40,7 @@ static void usage(FILE *f)
             "usage: skeltrack eval-init --model M --method kmeans|tpose|posedb [--posedb DB] [--window N] --in REC --truth TRUTH.csv\n"
             "                           [--every N] [--max-frames N] [--seed N] [--report REPORT.json] [--quiet]\n"
             "                           [--per-frame]   (a line per evaluated frame, hoof errors)\n"
+            "                           [--candidates]  (posedb: also the start's ICP candidates, each against the truth)\n"
             "                           [--frames F,F,...]   (exactly these frames, instead of every N-th)\n"
             "                           [--index DB.csv --exclude-source NAME [--exclude-s W]]   (Table I protocol:\n"
             "                           per test frame at time t the database without NAME's poses within t +- W s,\n"
@@ -190,6 +191,7 @@ int cmd_evalinit(int argc, char **argv)
     uint32_t pdb_rec_bytes = 0;
     static long frame_list[4096];
     int n_frame_list = 0;
+    int show_cand = 0;
 
     memset(&rec, 0, sizeof rec);
     memset(&truth, 0, sizeof truth);
@@ -197,7 +199,8 @@ int cmd_evalinit(int argc, char **argv)
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
-        int needv = strcmp(a, "--help") && strcmp(a, "-h") && strcmp(a, "--quiet") && strcmp(a, "--per-frame");
+        int needv = strcmp(a, "--help") && strcmp(a, "-h") && strcmp(a, "--quiet") && strcmp(a, "--per-frame") &&
+                    strcmp(a, "--candidates");
         if (needv && !v) {
             cli_error("eval-init: %s needs a value", a);
             return 2;
@@ -205,6 +208,7 @@ int cmd_evalinit(int argc, char **argv)
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) { usage(stdout); return 0; }
         else if (!strcmp(a, "--quiet")) { quiet = 1; continue; }
         else if (!strcmp(a, "--per-frame")) { per_frame = 1; continue; }
+        else if (!strcmp(a, "--candidates")) { per_frame = 1; show_cand = 1; continue; }
         else if (!strcmp(a, "--up")) {
             const char *u = v;
             up_sign = 1;
@@ -432,6 +436,30 @@ int cmd_evalinit(int argc, char **argv)
             pdb_sum.pruned_occupied += g_t.pdb.stats.pruned_occupied;
             pdb_sum.scored += g_t.pdb.stats.scored;
             pdb_sum.refined += g_t.pdb.stats.refined;
+        }
+        if (show_cand && pdb_buf) {
+            /* the start's ICP candidates (0: the winner), each scored against the truth */
+            uint32_t k;
+            for (k = 0; k < g_t.pdb.n_cand && k < SK_POSEDB_REFINE; k++) {
+                static sk_model_t cm;
+                static sk_frames_t cf;
+                sk_vec3_t cj[SK_MAX_JOINTS];
+                double d = 0.0;
+                int nd = 0;
+                if (sk_model_scale(&model, g_t.pdb.cand_height[k], &cm) != SK_OK ||
+                    sk_fk(&cm, &g_t.pdb.cand_pose[k], &cf) != SK_OK) continue;
+                (void)sk_fk_joints(&cm, &cf, cj);
+                for (p = 0; p < (int)model.n_joints; p++) {
+                    const float *tj = &truth.xyz[((size_t)f * (size_t)truth.n_joints + (size_t)(col[p] < 0 ? 0 : col[p])) * 3];
+                    if (!use[p] || !isfinite(tj[0])) continue;
+                    d += sqrt((cj[p].x - tj[0]) * (cj[p].x - tj[0]) + (cj[p].y - tj[1]) * (cj[p].y - tj[1]) +
+                              (cj[p].z - tj[2]) * (cj[p].z - tj[2]));
+                    nd++;
+                }
+                printf("  cand %u rec %u fit %.3e rms %.4f h %.3f yaw %+.2f err %.4f\n", k, g_t.pdb.cand_rec[k],
+                       g_t.pdb.cand_fit[k], g_t.pdb.cand_rms[k], g_t.pdb.cand_height[k],
+                       2.0 * atan2(g_t.pdb.cand_pose[k].q[0].z, g_t.pdb.cand_pose[k].q[0].w), nd ? d / nd : -1.0);
+            }
         }
         if ((g_res.flags & SK_RF_INIT) && g_res.pose_valid) {
             double d = 0.0;
