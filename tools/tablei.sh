@@ -8,7 +8,7 @@
 #
 #   tools/tablei.sh human    synthetic motions (8) x SEEDS x SECONDS + 131_01.bvh
 #                            retargeted + every human recording of $DATA tracked by
-#                            skeltrack (track --init tpose --joints, then --from-joints:
+#                            skeltrack (track --joints, TRUTH below, then --from-joints:
 #                            the paper's "skeleton configurations created with the
 #                            tracking method ... regarded as ground truth")
 #   tools/tablei.sh sheep    synthetic sheep motions (9) x SEEDS x SECONDS, tracked by
@@ -20,6 +20,8 @@
 #   SEEDS [human 750-759, sheep 750-752]  SEC [human 20, sheep 10] (seconds a recording)
 #   STRIDE [1] keep every STRIDE-th pose (5: the paper's "every fifth")
 #   PARTS [synthetic bvh real] which test frames to evaluate
+#   OWN [1] also the diagnostic of the real frames with a database of their own
+#         recording only (test pose included): frames_s*.txt.own
 #   WINDOW [1] eval-init --window: candidates tracked over this many frames (paper IV-A)
 #   EXCL [2] seconds either side of a test frame left out of its recording
 #   TRUTH [best] real recordings: `tpose` = tracked from the standing start (track --init
@@ -30,11 +32,13 @@
 #         standing start tracks several walking recordings facing backwards (docs/posedb.md).
 # Test frames (deterministic): synthetic recordings at 1/4 and 3/4 of their length
 # (sheep: 0.15, 0.4, 0.65, 0.9); the BVH recording every 0.5 s; real recordings at
-# 1/6, 1/2, 5/6 of their tracked rows (the nearest row with a tracked skeleton).
+# 1/6, 1/2, 5/6 of their rows with a tracked skeleton.
 # Synthetic recordings are read with --up z (synth writes Z up): the automatic up-axis
 # detection turns some standing synthetic sheep (seed 752: stand, graze, headup,
 # headshake) on their side, and the tracker and the start with them.
-# Output: $OUT/frames.txt (one line per test frame), $OUT/summary.txt (the table).
+# Output: $OUT/frames_sSTRIDE.txt (class, recording, frame, error m or "declined", ms per
+# test frame), $OUT/summary_sSTRIDE.txt (the table). Recordings and tracks are cached in
+# $OUT/rec (delete it after a change of the tracker or the start).
 set -euo pipefail
 MODEL=${1:-human}
 S=${S:-build/skeltrack}
