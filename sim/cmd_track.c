@@ -139,6 +139,8 @@ int cmd_track(int argc, char **argv)
         printf("lost_events: %ld\n", s.lost_events);
         printf("lambda50_mean: %.6g\n", s.lambda_mean);
         printf("joint_accel_mean_mps2: %.4g\n", s.accel_mean);
+        printf("travel_windows: %ld\ntravel_facing_backward: %ld\ntravel_feet_backward: %ld\n", s.travel_samples,
+               s.travel_backward, s.travel_feet_backward);
         printf("step_p50_us: %.1f\nstep_p99_us: %.1f\nframes_per_s: %.0f\n", s.p50_us, s.p99_us, s.fps_median);
     }
     track_summary_free(&s);

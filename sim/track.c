@@ -25,6 +25,71 @@
 
 static sk_tracker_t g_tracker; /* large: static, as on a board */
 
+/* Does the skeleton face where it goes? For a model with pelvis, l_hip, r_hip
+ * and neck joints: over 0.2-s windows in which the pelvis travels faster
+ * than 0.3 m/s across the body's up axis (pelvis -> neck), the facing
+ * (l_hip - r_hip) x up against the travel: a skeleton turned round by its
+ * start labels its markers as well as the right one (labeling accuracy
+ * cannot see it) but walks backwards. Counts windows with |cos| > 0.3, and
+ * among them those whose feet (l/r ankle -> toe, summed) point against the
+ * travel: a foot turned round on its ankle fits its markers as well. */
+static void track_travel_facing(const sk_model_t *m, const float *joints, const unsigned char *ok, long nf,
+                                double rate, track_summary_t *s)
+{
+    int jp = (int)sk_model_find_joint(m, "pelvis");
+    int jl = (int)sk_model_find_joint(m, "l_hip");
+    int jr = (int)sk_model_find_joint(m, "r_hip");
+    int jn = (int)sk_model_find_joint(m, "neck");
+    int jla = (int)sk_model_find_joint(m, "l_ankle");
+    int jlt = (int)sk_model_find_joint(m, "l_toe");
+    int jra = (int)sk_model_find_joint(m, "r_ankle");
+    int jrt = (int)sk_model_find_joint(m, "r_toe");
+    int feet = jla >= 0 && jlt >= 0 && jra >= 0 && jrt >= 0;
+    long w = (long)(0.1 * rate + 0.5);
+    long f;
+    s->travel_samples = 0;
+    s->travel_backward = 0;
+    s->travel_feet_backward = 0;
+    if (jp < 0 || jl < 0 || jr < 0 || jn < 0 || w < 1 || !(rate > 0.0)) return;
+    for (f = w; f + w < nf; f += w) {
+        const float *a, *b, *c;
+        double up[3], lf[3], fw[3], v[3], nu, vu, nv, nfw, d;
+        int k;
+        if (!ok[f - w] || !ok[f] || !ok[f + w]) continue;
+        a = &joints[((f - w) * SK_MAX_JOINTS + jp) * 3];
+        b = &joints[((f + w) * SK_MAX_JOINTS + jp) * 3];
+        c = &joints[(f * SK_MAX_JOINTS) * 3];
+        for (k = 0; k < 3; k++) {
+            up[k] = c[jn * 3 + k] - c[jp * 3 + k];
+            lf[k] = c[jl * 3 + k] - c[jr * 3 + k];
+            v[k] = b[k] - a[k];
+        }
+        nu = sqrt(up[0] * up[0] + up[1] * up[1] + up[2] * up[2]);
+        if (!(nu > 1e-6)) continue;
+        for (k = 0; k < 3; k++) up[k] /= nu;
+        vu = v[0] * up[0] + v[1] * up[1] + v[2] * up[2];
+        for (k = 0; k < 3; k++) v[k] -= vu * up[k];
+        fw[0] = lf[1] * up[2] - lf[2] * up[1];
+        fw[1] = lf[2] * up[0] - lf[0] * up[2];
+        fw[2] = lf[0] * up[1] - lf[1] * up[0];
+        nv = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        nfw = sqrt(fw[0] * fw[0] + fw[1] * fw[1] + fw[2] * fw[2]);
+        if (!(nv > 0.3 * (2.0 * (double)w / rate)) || !(nfw > 1e-6)) continue;
+        d = (v[0] * fw[0] + v[1] * fw[1] + v[2] * fw[2]) / (nv * nfw);
+        if (d > 0.3 || d < -0.3) {
+            s->travel_samples++;
+            if (d < -0.3) s->travel_backward++;
+            if (feet) {
+                double ft = 0.0;
+                for (k = 0; k < 3; k++) {
+                    ft += (c[jlt * 3 + k] - c[jla * 3 + k] + c[jrt * 3 + k] - c[jra * 3 + k]) * v[k];
+                }
+                if (ft < 0.0) s->travel_feet_backward++;
+            }
+        }
+    }
+}
+
 void track_opts_default(track_opts_t *o)
 {
     memset(o, 0, sizeof *o);
@@ -216,6 +281,11 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_obj_end(&j);
     json_obj_begin(&j, "smoothness");
     json_num(&j, "mean_joint_accel_mps2", s->accel_mean);
+    json_obj_end(&j);
+    json_obj_begin(&j, "travel");
+    json_num(&j, "windows", (double)s->travel_samples);
+    json_num(&j, "facing_backward", (double)s->travel_backward);
+    json_num(&j, "feet_backward", (double)s->travel_feet_backward);
     json_obj_end(&j);
     json_obj_begin(&j, "timing");
     json_num(&j, "frames_per_s", s->fps_median);
@@ -531,6 +601,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         }
     }
     s->accel_mean = an ? asum / an : 0.0;
+    track_travel_facing(model, joints, pose_ok, nf, rec.rate_hz, s);
     s->lambda_mean = ln ? lsum / ln : 0.0;
     s->joint_frames = jn;
     if (jn > 0) {

@@ -48,6 +48,9 @@ typedef struct {
     long joint_frames;
     double lambda_mean, lambda_max;
     double accel_mean;       /* mean joint acceleration, m/s^2 */
+    long travel_samples;     /* bipeds: 0.2-s windows moving faster than 0.3 m/s sideways to up... */
+    long travel_backward;    /* ... of them with the skeleton facing away from its travel */
+    long travel_feet_backward; /* ... with the feet (ankle -> toe) pointing away from it */
     double fps_median, p50_us, p99_us, max_us, mean_us;
     sk_counters_t counters;
     int n_markers;

@@ -60,27 +60,31 @@ echo
 echo "Command per row: \`skeltrack track --model human --init tpose --in FILE --report R.json\` (the mouse: \`--model models/mouse.model --in-extra ..._unidentified.trc\`)."
 echo "A recording whose subject does not start standing waits for a start the standing method accepts (init frame -1: none)."
 echo
-echo "| file | markers | frames | init frame | labeling acc. | labeled | swaps | lost | step p50 (us) |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "Travel: 0.2-s windows in which the pelvis moves faster than 0.3 m/s, and of them those in which the skeleton faces away from its"
+echo "travel ((l_hip - r_hip) x up) / its feet (ankle -> toe) point away from it: a skeleton or a foot turned round labels its markers as"
+echo "well as the right one. Subjects can walk backwards; in a walking trial these counts are start errors."
+echo
+echo "| file | markers | frames | init frame | labeling acc. | labeled | swaps | lost | travel: windows / facing away / feet away | step p50 (us) |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 if [ -d "$DATA" ]; then
     for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
         [ -f "$f" ] || continue
         b=$(basename "$f")
         if "$S" track --model human --init tpose --in "$f" --report "$E/real_$b.json" > "$E/real_$b.txt" 2> "$E/real_$b.err"; then
             mk=$("$S" info "$f" | sed -n 's/^markers: //p')
-            echo "| $b | $mk | $(num "$E/real_$b.txt" frames) | $(num "$E/real_$b.txt" init_frame) | $(num "$E/real_$b.txt" labeling_accuracy) | $(num "$E/real_$b.txt" labeled_fraction) | $(num "$E/real_$b.txt" swaps) | $(num "$E/real_$b.txt" lost_events) | $(num "$E/real_$b.txt" step_p50_us) |"
+            echo "| $b | $mk | $(num "$E/real_$b.txt" frames) | $(num "$E/real_$b.txt" init_frame) | $(num "$E/real_$b.txt" labeling_accuracy) | $(num "$E/real_$b.txt" labeled_fraction) | $(num "$E/real_$b.txt" swaps) | $(num "$E/real_$b.txt" lost_events) | $(num "$E/real_$b.txt" travel_windows) / $(num "$E/real_$b.txt" travel_facing_backward) / $(num "$E/real_$b.txt" travel_feet_backward) | $(num "$E/real_$b.txt" step_p50_us) |"
         else
-            echo "| $b | | | failed: $(head -n 1 "$E/real_$b.err") | | | | | |"
+            echo "| $b | | | failed: $(head -n 1 "$E/real_$b.err") | | | | | | |"
         fi
     done
     m="$DATA/mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_labeled.trc"
     if [ -f "$m" ]; then
         "$S" track --model models/mouse.model --init tpose --in "$m" --in-extra "$DATA/mouse/MOS1aD_S2_M5_MC2_T2_TRM_5MMIN_E_unidentified.trc" \
             --report "$E/real_mouse.json" > "$E/real_mouse.txt" 2>&1 || true
-        echo "| mouse labeled + unidentified clutter | 11 | $(num "$E/real_mouse.txt" frames) | $(num "$E/real_mouse.txt" init_frame) | $(num "$E/real_mouse.txt" labeling_accuracy) | $(num "$E/real_mouse.txt" labeled_fraction) | $(num "$E/real_mouse.txt" swaps) | $(num "$E/real_mouse.txt" lost_events) | $(num "$E/real_mouse.txt" step_p50_us) |"
+        echo "| mouse labeled + unidentified clutter | 11 | $(num "$E/real_mouse.txt" frames) | $(num "$E/real_mouse.txt" init_frame) | $(num "$E/real_mouse.txt" labeling_accuracy) | $(num "$E/real_mouse.txt" labeled_fraction) | $(num "$E/real_mouse.txt" swaps) | $(num "$E/real_mouse.txt" lost_events) | - | $(num "$E/real_mouse.txt" step_p50_us) |"
     fi
 else
-    echo "| (../shared/data absent: skipped) | | | | | | | | |"
+    echo "| (../shared/data absent: skipped) | | | | | | | | | |"
 fi
 } > "$E/section.md"
 cat "$E/section.md"

@@ -347,6 +347,23 @@ static void test_track_init_hold(void **state)
     assert_true(e_held < 0.7 * e_free);
 }
 
+/* The travel measure of `track`: a synthetic walk tracked from its truth
+ * moves in enough windows to count, and faces (hips and feet) where it goes
+ * in every one of them; a sign error in the measure fails both counts. */
+static void test_track_travel(void **state)
+{
+    char a[2048];
+    const char *d = td_tmpdir();
+    (void)state;
+    snprintf(a, sizeof a, "synth --model human --motion walk --seconds 8 --seed 671 --out %s/walk.c3d --truth %s/walk.csv", d, d);
+    assert_int_equal(run(a), 0);
+    snprintf(a, sizeof a, "track --model human --init oracle --in %s/walk.c3d --truth %s/walk.csv", d, d);
+    assert_int_equal(run(a), 0);
+    assert_true(field("travel_windows") >= 20.0);
+    assert_true(field("travel_facing_backward") == 0.0);
+    assert_true(field("travel_feet_backward") == 0.0);
+}
+
 static void test_models(void **state)
 {
     (void)state;
@@ -376,7 +393,8 @@ int main(void)
         cmocka_unit_test(test_convert_c3d_trc_c3d),
         cmocka_unit_test(test_convert_trc_c3d_trc),
         cmocka_unit_test(test_convert_errors),
-        cmocka_unit_test(test_track_init_hold), cmocka_unit_test(test_models),
+        cmocka_unit_test(test_track_init_hold), cmocka_unit_test(test_track_travel),
+        cmocka_unit_test(test_models),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
