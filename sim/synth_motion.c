@@ -26,12 +26,25 @@
 
 /* Grazing: nose-down trunk pitch (rad) at the root, lumbar and thoracic
  * joints (the spine limits are 15 and 12 deg), and the muzzle height the
- * head holds (m, for the 0.70 m reference ewe). */
-#define GRAZE_PITCH_ROOT 0.08
-#define GRAZE_PITCH_LUMBAR 0.10
-#define GRAZE_PITCH_THORACIC 0.10
+ * head aims for (m, for the 0.70 m reference ewe). The pitches are what the
+ * fore legs can absorb with the hoofs planted: at 0.08 / 0.10 / 0.10 the
+ * fore legs ran out of flexion, the IK folded the feet back at the carpus
+ * with the hoofs 10-20 cm up, and the height and pitch controllers lowered
+ * the trunk further. The neck at its flexion limit then leaves the muzzle
+ * ~8 cm up (the top of the sward), short of GRAZE_MUZZLE_M. */
+#define GRAZE_PITCH_ROOT 0.06
+#define GRAZE_PITCH_LUMBAR 0.075
+#define GRAZE_PITCH_THORACIC 0.075
 #define GRAZE_MUZZLE_M 0.025
 #define GRAZE_CARPUS 0.35 /* preferred carpal flexion of the fore cannons, rad */
+#define GAIT_BLEND_S 0.5  /* walk <-> trot transition, s */
+#define LEG_RATE_MAX 15.0 /* largest leg joint angular speed, rad/s */
+#define SWEEP_MAX 0.30    /* longest stance sweep of a hoof (v x stance time), m x size */
+/* Limits of the root height and pitch controllers (m x size, rad). With
+ * 0.10 and 0.12 a stance hoof the leg could not reach wound them up: trunk
+ * 9 cm down and 7 deg nose-down, the fore feet folded in the air. */
+#define DROP_MAX 0.03
+#define PITCH_CORR_MAX 0.04
 
 /* ---- small helpers ------------------------------------------------------ */
 
@@ -44,6 +57,12 @@ static double wrap_pi(double a)
         a += 2.0 * SYNTH_PI;
     }
     return a;
+}
+
+/* a cycle fraction difference into [-0.5, 0.5) */
+static double wrap_half(double d)
+{
+    return d - floor(d + 0.5);
 }
 
 static double clampd(double v, double lo, double hi)
@@ -137,6 +156,8 @@ typedef struct {
     double ang_f[3]; /* the previous frame's solution */
     int have_f;
     double max_step; /* largest change of a leg angle in one frame, rad */
+    double lead_s;   /* swing: landing lead (half the stance), fixed at lift-off */
+    double swing_h;  /* swing: hoof lift, fixed at lift-off */
 } leg_t;
 
 /* Gait tables: touchdown offsets (fraction of the cycle) for lf rf lh rh.
@@ -345,6 +366,14 @@ static void leg_ik(const sk_model_t *m, leg_t *L, const sk_frames_t *fr, sk_vec3
         best = cost[si];
         memcpy(ang, sol[si], sizeof ang);
         (void)best;
+        /* joint speed limit: where the target is out of reach the two
+         * starts trade places and the leg flipped in one frame (hoof steps
+         * of 10-14 cm at 300 Hz); limited, the change takes several frames */
+        if (L->have_f) {
+            for (i = 0; i < 3; i++) {
+                ang[i] = clampd(ang[i], L->ang_f[i] - L->max_step, L->ang_f[i] + L->max_step);
+            }
+        }
         memcpy(L->ang, ang, sizeof L->ang);
     }
     qu = clamp_q(m, L->upper, sk_quat_mul(qab, qaxis(1, ang[0])), excess);
@@ -402,6 +431,9 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
     sk_pose_t pose;
     sk_frames_t fr;
     gait_t gaits[2];
+    gait_t gb;              /* walk and trot blended by tw */
+    double tw = 0.0;        /* trot weight 0..1, ramped (GAIT_BLEND_S) */
+    double fq = 1.0;        /* stride frequency of this frame, Hz */
     double graze_neck = 0.0, graze_head = 0.0;
     double gw = 0.0;        /* grazing weight 0..1 (low-passed) */
     double graze_c = 0.0;   /* head pitch correction holding the muzzle down */
@@ -568,6 +600,16 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
         }
         a = &acts[ai];
         gi = a->type == ACT_TROT ? 1 : 0;
+        /* walk <-> trot: the gait parameters and the footfall offsets are
+         * ramped over GAIT_BLEND_S; switched in one frame, the landing
+         * prediction of a swinging hoof moved by up to 16 cm (v times the
+         * change of half the stance time) and the swing height by 2 cm */
+        tw = approach(tw, (double)gi, dt / GAIT_BLEND_S);
+        gb.freq_hz = gaits[0].freq_hz + tw * (gaits[1].freq_hz - gaits[0].freq_hz);
+        gb.duty = gaits[0].duty + tw * (gaits[1].duty - gaits[0].duty);
+        gb.speed = gaits[0].speed + tw * (gaits[1].speed - gaits[0].speed);
+        gb.swing_h = gaits[0].swing_h + tw * (gaits[1].swing_h - gaits[0].swing_h);
+        gb.bob = gaits[0].bob + tw * (gaits[1].bob - gaits[0].bob);
         gt = &gaits[gi];
         switch (a->type) {
         case ACT_WALK: v_target = gt->speed; break;
@@ -606,16 +648,20 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
         qh = qaxis(2, heading);
         x += v * cos(heading) * dt;
         y += v * sin(heading) * dt;
-        phase += gt->freq_hz * dt;
+        /* stride frequency rises with speed where the stance sweep
+         * (v x stance time) would outrun the legs' reach */
+        fq = v * gb.duty / (SWEEP_MAX * s);
+        fq = fq > gb.freq_hz ? fq : gb.freq_hz;
+        phase += fq * dt;
         phase -= floor(phase);
         active = v > 0.03 || v_target > 0.0;
 
 
         /* trunk oscillations locked to the gait, scaled by speed */
         {
-            double amp = clampd(v / gt->speed, 0.0, 1.0);
+            double amp = clampd(v / gb.speed, 0.0, 1.0);
             double w = 2.0 * SYNTH_PI * phase;
-            bob = gt->bob * amp * 0.5 * (1.0 - cos(2.0 * w));
+            bob = gb.bob * amp * 0.5 * (1.0 - cos(2.0 * w));
             roll = 0.03 * amp * sin(w);
             pitch_osc = 0.012 * amp * sin(2.0 * w);
             lat = 0.035 * amp * sin(w) + 0.25 * yaw_rate * 0.5;
@@ -666,26 +712,38 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
             double footp[4];
             double need = 0.0;
             int pass;
+            int nsw0 = 0;
+            for (i = 0; i < 4; i++) {
+                nsw0 += leg[i].swing;
+            }
             for (i = 0; i < 4; i++) {
                 leg_t *L = &leg[i];
-                const double *off = gi == 1 ? trot_off : walk_off;
-                double fp = phase - off[i];
+                /* trot_off is walk_off shifted by 0 or +0.25 cycle */
+                double fp = phase - (walk_off[i] + tw * wrap_half(trot_off[i] - walk_off[i]));
                 int in_stance;
                 sk_vec3_t hip = fr.pos_m[L->upper];
                 double legang;
                 fp -= floor(fp);
-                in_stance = fp < gt->duty;
-                if (!L->swing && active && L->prev_in_stance && !in_stance) {
+                in_stance = fp < gb.duty;
+                /* lift-off at the phase's stance end, or later while the
+                 * phase still says swing: at a start from standing a leg
+                 * whose lift-off had just passed otherwise stayed planted
+                 * for a whole cycle and was dragged out of reach */
+                if (!L->swing && active && !in_stance &&
+                    (L->prev_in_stance || (L->stance_s > 0.3 && nsw0 < 2))) {
+                    nsw0++;
                     L->swing = 1;
                     L->p0 = L->actual; /* not planted: the leg may not have held it */
                     L->u = 0.0;
-                    L->dur = (1.0 - gt->duty) / gt->freq_hz;
+                    L->dur = (1.0 - gb.duty) / fq;
+                    L->lead_s = 0.5 * gb.duty / fq;
+                    L->swing_h = gb.swing_h;
                 }
                 L->prev_in_stance = in_stance;
                 if (L->swing) {
                     /* land where the hip will be at mid-stance */
                     double rem = (1.0 - L->u) * L->dur;
-                    double tau = rem + 0.5 * gt->duty / gt->freq_hz;
+                    double tau = rem + L->lead_s;
                     double hp = heading + yaw_rate * tau;
                     double hm = heading + 0.5 * yaw_rate * tau;
                     sk_quat_t qhp = qaxis(2, hp);
@@ -700,7 +758,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     sm = L->u * L->u * (3.0 - 2.0 * L->u);
                     target[i] = sk_vec3((float)((double)L->p0.x + ((px - (double)L->p0.x) * sm)),
                                         (float)((double)L->p0.y + ((py - (double)L->p0.y) * sm)),
-                                        (float)((double)L->p0.z * (1.0 - sm) + gt->swing_h * sin(SYNTH_PI * L->u)));
+                                        (float)((double)L->p0.z * (1.0 - sm) + L->swing_h * sin(SYNTH_PI * L->u)));
                     if (L->u >= 1.0) {
                         L->swing = 0;
                         L->planted = target[i];
@@ -734,7 +792,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
             for (i = 0; i < 4; i++) {
                 memcpy(leg[i].ang_f, leg[i].ang, sizeof leg[i].ang_f);
                 leg[i].have_f = f > 0;
-                leg[i].max_step = 20.0 * dt;
+                leg[i].max_step = LEG_RATE_MAX * dt;
             }
             /* root height: an integrating controller on the stance hoofs'
              * height error keeps them on the floor (two IK passes a frame) */
@@ -761,12 +819,19 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                         sk_vec3_t hp = sk_frames_point(&fr, (uint32_t)L->foot, L->hoof_local);
                         L->actual = hp;
                         L->stance_s = L->swing ? 0.0 : L->stance_s + dt;
-                        if (!L->swing && nsw < 2 && L->stance_s > 0.25 &&
-                            (double)sk_vec3_dist(hp, L->planted) > 0.012 * s) {
+                        double slip = (double)sk_vec3_dist(hp, L->planted);
+                        /* a third leg may lift where the hoof is being
+                         * dragged off (a stance held past the leg's reach
+                         * at a start from standing): held there, the IK
+                         * flipped between two branches every frame */
+                        if (!L->swing && L->stance_s > 0.25 &&
+                            ((nsw < 2 && slip > 0.012 * s) || (nsw < 3 && slip > 0.03 * s))) {
                             L->swing = 1;
                             L->p0 = hp; /* the step starts where the hoof is */
                             L->u = 0.0;
                             L->dur = (1.0 - gaits[0].duty) / gaits[0].freq_hz * 0.8;
+                            L->lead_s = 0.5 * gaits[0].duty / gaits[0].freq_hz;
+                            L->swing_h = gaits[0].swing_h;
                             nsw++;
                         }
                     }
@@ -792,7 +857,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                         }
                     }
                     if (ns > 0) {
-                        drop = clampd(drop * (1.0 - dt / 2.0) + clampd(ez / (double)ns, -0.003, 0.003), -0.03 * s, 0.10 * s);
+                        drop = clampd(drop * (1.0 - dt / 2.0) + clampd(ez / (double)ns, -0.003, 0.003), -0.03 * s, DROP_MAX * s);
                     }
                     if (pass == 0) {
                         /* the root follows the controller through a 30 ms
@@ -803,7 +868,7 @@ static int quadruped(synth_result_t *out, char *err, size_t errlen)
                     if (nfo > 0 && nhi > 0) {
                         double body_l = (double)(leg[0].neutral_body.x - leg[2].neutral_body.x);
                         double dp = (efo / nfo - ehi / nhi) / (body_l > 0.1 ? body_l : 0.1);
-                        pitch_corr = clampd(pitch_corr * (1.0 - dt / 2.0) + clampd(dp, -0.003, 0.003), -0.12, 0.12);
+                        pitch_corr = clampd(pitch_corr * (1.0 - dt / 2.0) + clampd(dp, -0.003, 0.003), -PITCH_CORR_MAX, PITCH_CORR_MAX);
                         qroot = sk_quat_mul(
                             qh, sk_quat_mul(qaxis(1, pitch_osc + pitch_corr + gw * GRAZE_PITCH_ROOT), qaxis(0, roll)));
                         pose.q[pelvis] = qroot;
