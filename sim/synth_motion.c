@@ -38,7 +38,7 @@
 #define GRAZE_MUZZLE_M 0.025
 #define GRAZE_CARPUS 0.35 /* preferred carpal flexion of the fore cannons, rad */
 #define GAIT_BLEND_S 0.5  /* walk <-> trot transition, s */
-#define LEG_RATE_MAX 15.0 /* largest leg joint angular speed, rad/s */
+#define LEG_RATE_MAX 15.0 /* largest leg joint angular speed, rad/s (a trot's swing needs ~10) */
 #define SWEEP_MAX 0.30    /* longest stance sweep of a hoof (v x stance time), m x size */
 /* Limits of the root height and pitch controllers (m x size, rad). With
  * 0.10 and 0.12 a stance hoof the leg could not reach wound them up: trunk

@@ -357,6 +357,56 @@ static void test_graze_reaches_down(void **state)
     synth_result_free(&r);
 }
 
+/* Sheep mixed, seeds where the old generator failed: no joint moves more
+ * than 5 cm in one frame (15 m/s at 300 Hz; a walk/trot switch in one frame
+ * moved a swinging hoof 9-16 cm, 30-50 m/s, and IK branch flips of legs
+ * held out of reach 10-49 cm), and the hoofs marked standing stay on the
+ * floor (foot_stance_z_mm, their mean height: 26-54 mm on 9002, 660, 679,
+ * 696 with the fore feet folded in the air; now < 0.1 mm). The largest
+ * steps left (up to 40 mm, docs/synthetic.md) are legs held at the joint
+ * speed limit while a stance hoof is out of reach. */
+static void test_sheep_mixed_plausible(void **state)
+{
+    static const uint64_t seeds[5] = {9002U, 660U, 679U, 696U, 5007U};
+    int s;
+    (void)state;
+    for (s = 0; s < 5; s++) {
+        synth_params_t p;
+        synth_result_t r;
+        char err[256];
+        sk_vec3_t a[SK_MAX_JOINTS], b[SK_MAX_JOINTS];
+        double worst = 0.0;
+        long f, fw = 0;
+        uint32_t j;
+        synth_params_default(&p, "sheep");
+        snprintf(p.motion, sizeof p.motion, "mixed");
+        p.seconds = 30.0;
+        p.seed = seeds[s];
+        p.rate_hz = 300.0;
+        p.cameras = 0;
+        assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+        for (f = 0; f < r.n_frames; f++) {
+            sk_frames_t fr;
+            sk_vec3_t *cur = (f % 2 == 0) ? a : b, *prev = (f % 2 == 0) ? b : a;
+            (void)sk_fk(&r.model, &r.poses[f], &fr);
+            (void)sk_fk_joints(&r.model, &fr, cur);
+            for (j = 0; f > 0 && j < r.model.n_joints; j++) {
+                double d = (double)sk_vec3_dist(cur[j], prev[j]);
+                if (d > worst) {
+                    worst = d;
+                    fw = f;
+                }
+            }
+        }
+        print_message("sheep mixed seed %lu: largest joint step %.1f mm (frame %ld, <= 50), stance hoofs %.3f mm up "
+                      "(<= 2)\n",
+                      (unsigned long)seeds[s], 1000.0 * worst, fw, r.stats.foot_stance_z_mm);
+        assert_true(worst <= 0.050);
+        assert_true(r.stats.foot_stance_z_mm <= 2.0);
+        synth_result_free(&r);
+    }
+}
+
 /* Human walk: stance feet stay planted (the generator's own statistic). */
 static void test_walk_feet_planted(void **state)
 {
@@ -618,7 +668,7 @@ int main(void)
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
-        cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_walk_feet_planted),
+        cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_sheep_mixed_plausible),          cmocka_unit_test(test_walk_feet_planted),
         cmocka_unit_test(test_bvh_retarget),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
