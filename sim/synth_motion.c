@@ -27,11 +27,11 @@
 /* Grazing: nose-down trunk pitch (rad) at the root, lumbar and thoracic
  * joints (the spine limits are 15 and 12 deg), and the muzzle height the
  * head aims for (m, for the 0.70 m reference ewe). The pitches are what the
- * fore legs can absorb with the hoofs planted: at 0.08 / 0.10 / 0.10 the
- * fore legs ran out of flexion, the IK folded the feet back at the carpus
- * with the hoofs 10-20 cm up, and the height and pitch controllers lowered
- * the trunk further. The neck at its flexion limit then leaves the muzzle
- * ~8 cm up (the top of the sward), short of GRAZE_MUZZLE_M. */
+ * fore legs can absorb with the hoofs planted: at 0.08 / 0.10 / 0.10, in
+ * grazing bouts of `mixed` recordings (seeds 679, 696), the fore legs ran
+ * out of flexion and the IK folded the feet back at the carpus with the
+ * hoofs 10-20 cm up. The muzzle ends ~8 cm up either way (the neck at its
+ * flexion limit), short of GRAZE_MUZZLE_M. */
 #define GRAZE_PITCH_ROOT 0.06
 #define GRAZE_PITCH_LUMBAR 0.075
 #define GRAZE_PITCH_THORACIC 0.075

@@ -360,17 +360,17 @@ static void test_graze_reaches_down(void **state)
 /* Sheep mixed, seeds where the old generator failed: no joint moves more
  * than 5 cm in one frame (15 m/s at 300 Hz; a walk/trot switch in one frame
  * moved a swinging hoof 9-16 cm, 30-50 m/s, and IK branch flips of legs
- * held out of reach 10-49 cm), and the hoofs marked standing stay on the
- * floor (foot_stance_z_mm, their mean height: 26-54 mm on 9002, 660, 679,
- * 696 with the fore feet folded in the air; now < 0.1 mm). The largest
+ * held out of reach 17-38 cm), and the hoofs marked standing stay on the
+ * floor (foot_stance_z_mm, their mean height: 16-54 mm on 9002, 660, 679,
+ * 686, 696 with the fore feet folded in the air; now < 0.1 mm). The largest
  * steps left (up to 40 mm, docs/synthetic.md) are legs held at the joint
  * speed limit while a stance hoof is out of reach. */
 static void test_sheep_mixed_plausible(void **state)
 {
-    static const uint64_t seeds[5] = {9002U, 660U, 679U, 696U, 5007U};
+    static const uint64_t seeds[6] = {9002U, 660U, 679U, 686U, 696U, 5007U};
     int s;
     (void)state;
-    for (s = 0; s < 5; s++) {
+    for (s = 0; s < 6; s++) {
         synth_params_t p;
         synth_result_t r;
         char err[256];
