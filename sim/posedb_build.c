@@ -302,23 +302,8 @@ static int fit_row_warm(const sk_model_t *m, const jcsv_t *J, long row, const in
     static sk_target_t tg[SK_MAX_JOINTS];
     sk_solve_params_t sp;
     sk_solve_info_t info;
-    uint32_t i, n = 0;
-    for (i = 0; i < m->n_joints; i++) {
-        const float *a;
-        if (col[i] < 0) continue;
-        a = &J->xyz[((size_t)row * (size_t)J->n_joints + (size_t)col[i]) * 3];
-        if (!isfinite(a[0]) || !isfinite(a[1]) || !isfinite(a[2])) continue;
-        tg[n].segment = (uint32_t)m->joint[i].segment;
-        tg[n].local_m = m->joint[i].local_m;
-        tg[n].target_m = sk_vec3(a[0], a[1], a[2]);
-        tg[n].weight = 1.0f;
-        n++;
-    }
+    uint32_t n = track_truth_targets(m, J, row, col, tg, &sp);
     if (n < 4) return -1;
-    sk_solve_params_default(&sp);
-    sp.max_iter = SK_SOLVE_MAX_ITER;
-    sp.huber_m = 0.0f;
-    sp.w_limit = 0.001f;
     (void)sk_solve_pose(m, &sp, tg, n, NULL, pose, &w, &info);
     *rms = sqrt((double)info.cost_data / n);
     return 0;

@@ -112,6 +112,28 @@ static double now_us(void)
     return (double)ts.tv_sec * 1e6 + (double)ts.tv_nsec * 1e-3;
 }
 
+uint32_t track_truth_targets(const sk_model_t *m, const jcsv_t *J, long row, const int *col, sk_target_t *tg,
+                             sk_solve_params_t *sp)
+{
+    uint32_t i, n = 0;
+    for (i = 0; i < m->n_joints; i++) {
+        const float *a;
+        if (col[i] < 0) continue;
+        a = &J->xyz[((size_t)row * (size_t)J->n_joints + (size_t)col[i]) * 3];
+        if (!isfinite(a[0]) || !isfinite(a[1]) || !isfinite(a[2])) continue;
+        tg[n].segment = (uint32_t)m->joint[i].segment;
+        tg[n].local_m = m->joint[i].local_m;
+        tg[n].target_m = sk_vec3(a[0], a[1], a[2]);
+        tg[n].weight = 1.0f;
+        n++;
+    }
+    sk_solve_params_default(sp);
+    sp->max_iter = SK_SOLVE_MAX_ITER;
+    sp->huber_m = 0.0f;
+    sp->w_limit = 0.001f;
+    return n;
+}
+
 /* Fit a pose of the model (scaled to the truth's size) to one frame of truth
  * joints: the oracle start. Returns 0 / -1. */
 int track_fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, const int *col,
@@ -152,22 +174,8 @@ int track_fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, c
     if (den <= 0.0) return -1;
     *height_out = (float)(ref->height_m * num / den);
     if (sk_model_scale(ref, *height_out, &m) != SK_OK) return -1;
-    for (i = 0; i < m.n_joints; i++) {
-        const float *a;
-        if (col[i] < 0) continue;
-        a = &truth->xyz[(row * truth->n_joints + col[i]) * 3];
-        if (!isfinite(a[0]) || !isfinite(a[1]) || !isfinite(a[2])) continue;
-        tg[n].segment = (uint32_t)m.joint[i].segment;
-        tg[n].local_m = m.joint[i].local_m;
-        tg[n].target_m = sk_vec3(a[0], a[1], a[2]);
-        tg[n].weight = 1.0f;
-        n++;
-    }
+    n = track_truth_targets(&m, truth, row, col, tg, &sp);
     if (n < 4) return -1;
-    sk_solve_params_default(&sp);
-    sp.max_iter = SK_SOLVE_MAX_ITER;
-    sp.huber_m = 0.0f;
-    sp.w_limit = 0.001f;
     for (k = 0; k < 12; k++) {
         sk_pose_t p;
         sk_solve_info_t info;

@@ -63,6 +63,12 @@ typedef struct {
 int track_fit_truth_pose(const sk_model_t *ref, const jcsv_t *truth, long row, const int *col, sk_pose_t *pose,
                          float *height_out);
 
+/* Targets pinning model m's joints to row `row` of a joint CSV (col[i] as
+ * above; non-finite cells skipped) into tg[SK_MAX_JOINTS], and in *sp the
+ * solver settings of a fit to them. Returns the number of targets. */
+uint32_t track_truth_targets(const sk_model_t *m, const jcsv_t *J, long row, const int *col, sk_target_t *tg,
+                             sk_solve_params_t *sp);
+
 void track_opts_default(track_opts_t *o);
 /* 0, or -1 with a one-line reason in err. */
 int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s, char *err, size_t errlen);

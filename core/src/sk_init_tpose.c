@@ -166,13 +166,13 @@ static void place_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, float yaw, fl
 /* A standing subject has nothing below the floor: the squared depth of
  * every joint more than TP_FLOOR_SLACK_M under the lowest point, weighted
  * so that a foot pitched 8 cm into the floor loses against a few mm of RMS.
- * t->frames holds the fitted pose (icp_fit leaves it there). */
+ * Call right after icp_fit: t->frames holds the fitted pose (its score
+ * leaves it there). */
 static float below_floor(sk_tracker_t *t, float floor_z)
 {
     sk_vec3_t jw[SK_MAX_JOINTS];
     float pen = 0.0f;
     uint32_t i;
-    (void)sk_fk(&t->model, &t->iw.pose, &t->frames);
     (void)sk_fk_joints(&t->model, &t->frames, jw);
     for (i = 0U; (i < t->model.n_joints) && (i < SK_MAX_JOINTS); i++) {
         float d = (floor_z - TP_FLOOR_SLACK_M) - jw[i].z;
@@ -205,7 +205,10 @@ static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, f
     if ((arm < 3U) && (sk_model_scale(t->model_ref, h, &t->model) == SK_OK)) {
         float score;
         place_hypothesis(t, c, yaw, arm_deg[arm] * 0.017453293f, la, ra, h, dz);
-        score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, b->held, &rms) + (b->held ? below_floor(t, c->floor_z) : 0.0f);
+        score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, b->held, &rms);
+        if (b->held) {
+            score += below_floor(t, c->floor_z);
+        }
         if (score < b->score) {
             b->score = score;
             b->rms = rms;
@@ -278,7 +281,10 @@ static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed
         t->iw.pose = t->iw.best_pose;
         {
             float rms = 1.0f;
-            float score = icp_fit(t, &t->iw.pose, TP_ICP_MAX_ITERS, b->held, &rms) + (b->held ? below_floor(t, c->floor_z) : 0.0f);
+            float score = icp_fit(t, &t->iw.pose, TP_ICP_MAX_ITERS, b->held, &rms);
+            if (b->held) {
+                score += below_floor(t, c->floor_z);
+            }
             if (score < b->score) {
                 b->score = score;
                 b->rms = rms;

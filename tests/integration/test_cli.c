@@ -41,6 +41,16 @@ static int run(const char *args)
     return td_run_cmd(td_tmpdir(), cmd, 0U, out_buf, sizeof out_buf, err_buf, sizeof err_buf);
 }
 
+/* run() of "synth ... / track ..." args naming files NAME.c3d and NAME.csv
+ * in the scratch directory: fmt has two %s for that directory. */
+static int run_tmp(const char *fmt)
+{
+    char a[2048];
+    const char *d = td_tmpdir();
+    snprintf(a, sizeof a, fmt, d, d);
+    return run(a);
+}
+
 static double field(const char *key)
 {
     return td_field(out_buf, key);
@@ -331,16 +341,11 @@ static void test_convert_errors(void **state)
 static void test_track_init_hold(void **state)
 {
     double e_free, e_held;
-    char a[2048];
-    const char *d = td_tmpdir();
     (void)state;
-    snprintf(a, sizeof a, "synth --model human --motion mixed --seconds 8 --seed 670 --out %s/hold.c3d --truth %s/hold.csv", d, d);
-    assert_int_equal(run(a), 0);
-    snprintf(a, sizeof a, "track --model human --init tpose --in %s/hold.c3d --truth %s/hold.csv", d, d);
-    assert_int_equal(run(a), 0);
+    assert_int_equal(run_tmp("synth --model human --motion mixed --seconds 8 --seed 670 --out %s/hold.c3d --truth %s/hold.csv"), 0);
+    assert_int_equal(run_tmp("track --model human --init tpose --in %s/hold.c3d --truth %s/hold.csv"), 0);
     e_free = field("joint_error_mean_m");
-    snprintf(a, sizeof a, "track --model human --init tpose --init-hold --in %s/hold.c3d --truth %s/hold.csv", d, d);
-    assert_int_equal(run(a), 0);
+    assert_int_equal(run_tmp("track --model human --init tpose --init-hold --in %s/hold.c3d --truth %s/hold.csv"), 0);
     e_held = field("joint_error_mean_m");
     assert_true(field("labeling_accuracy") >= 0.995);
     assert_true(e_held < 0.015);
@@ -352,13 +357,9 @@ static void test_track_init_hold(void **state)
  * in every one of them; a sign error in the measure fails both counts. */
 static void test_track_travel(void **state)
 {
-    char a[2048];
-    const char *d = td_tmpdir();
     (void)state;
-    snprintf(a, sizeof a, "synth --model human --motion walk --seconds 8 --seed 671 --out %s/walk.c3d --truth %s/walk.csv", d, d);
-    assert_int_equal(run(a), 0);
-    snprintf(a, sizeof a, "track --model human --init oracle --in %s/walk.c3d --truth %s/walk.csv", d, d);
-    assert_int_equal(run(a), 0);
+    assert_int_equal(run_tmp("synth --model human --motion walk --seconds 8 --seed 671 --out %s/walk.c3d --truth %s/walk.csv"), 0);
+    assert_int_equal(run_tmp("track --model human --init oracle --in %s/walk.c3d --truth %s/walk.csv"), 0);
     assert_true(field("travel_windows") >= 20.0);
     assert_true(field("travel_facing_backward") == 0.0);
     assert_true(field("travel_feet_backward") == 0.0);
