@@ -24,9 +24,11 @@
  *   5. the best SK_POSEDB_REFINE (some reserved for the opposite heading)
  *      fitted by the ICP loop of the model-fitting starts, held weakly to
  *      their database pose; the lowest fit score (plus the deviation from
- *      the database pose) wins; a poor winner gets its limbs from other
- *      database poses (limb recombination), then a longer ICP and a search
- *      over the subject height;
+ *      the database pose) and the best one heading the other way are
+ *      finished: a poor fit gets its limbs from other database poses (limb
+ *      recombination), then a longer ICP and a search over the subject
+ *      height; the one turned round wins when it fits better and bends its
+ *      limbs clearly more as database poses do;
  *   6. with init_window > 1 the candidates of stage 5 are tracked over the
  *      next frames (fixed markers, offsets and segments from the first
  *      frame, optimal assignment, eq. 4) and the lowest optimization error
@@ -415,6 +417,7 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_PRIOR_W 5.0e-5f       /* fit score per rad^2 of deviation from the database pose, m^2 */
 #define PDB_SCALE_STEPS 6U        /* heights tried around the winner's */
 #define PDB_SCALE_SIGMA 0.04f     /* prior on the height: relative sigma around the extent's */
+#define PDB_TURN_DEV 0.25f        /* rad^2 (one limb 30 deg off) less implausible a turned winner must be */
 #define PDB_OPPOSITE 4U           /* ICP candidates reserved for the opposite heading */
 #define PDB_LOCAL 32U             /* hypotheses refined by the local search */
 #define PDB_LOCAL_LEVELS 4U       /* step halvings of the local search */
@@ -1381,16 +1384,137 @@ static sk_status_t pdb_search(sk_tracker_t *t, pdb_cloud_t *c)
     return st;
 }
 
-/* Stage 4: ICP fits of the best SK_POSEDB_REFINE (the candidates); the one
- * with the lowest fit score is the single-frame winner, which gets its limbs
- * recombined when it fits poorly, a longer ICP and the scale search.
- * Candidate 0 is that winner; t->iw.best_* hold it. */
+/* Anatomical implausibility of *pose (t->model's segments) [skeltrack]: per
+ * limb chain (find_chains) the squared rotation angle (rad^2) of its local
+ * rotations from the nearest configuration of that chain in the database,
+ * summed over the chains. The database poses bend knees, elbows and feet
+ * the way people do; a body fitted turned round must bend them the other
+ * way, as no database pose does. Reads every record once per chain. */
+static float chain_dev2(sk_tracker_t *t, const sk_pose_t *pose)
+{
+    const sk_model_t *m = &t->model;
+    sk_posedb_work_t *w = &t->pdb;
+    uint32_t n_ch = find_chains(t);
+    uint32_t ch;
+    float tot = 0.0f;
+    for (ch = 0U; ch < n_ch; ch++) {
+        float best = 1.0e30f;
+        uint32_t i;
+        for (i = 0U; i < w->db.n_poses; i++) {
+            float d = 0.0f;
+            uint32_t s;
+            for (s = 0U; (s < m->n_segments) && (d < best); s++) {
+                if (w->chain[s] == (int32_t)ch) {
+                    sk_quat_t q;
+                    if (db_quat(&w->db, i, s, &q) != SK_OK) {
+                        q = sk_quat_identity();
+                    }
+                    d += sk_vec3_norm2(sk_quat_to_rotvec(sk_quat_mul(pose->q[s], sk_quat_conj(q))));
+                }
+            }
+            best = (d < best) ? d : best;
+        }
+        tot += best;
+    }
+    return tot;
+}
+
+/* Finish of one candidate: its limbs from other database poses when it
+ * fits poorly (limb recombination), a longer ICP and the scale search.
+ * In and out: t->iw.best_pose, t->iw.best_model and t->pdb.best_prior (the
+ * candidate's fit, its model, the database pose it is held to), its score
+ * (returned) and *rms. */
+static float pdb_finish(sk_tracker_t *t, const pdb_cloud_t *c, float score_in, float *rms)
+{
+    sk_posedb_work_t *w = &t->pdb;
+    float best_score = score_in;
+    float best_rms = *rms;
+    if (best_rms > (PDB_RECOMB_RMS * pdb_len(w))) {
+        t->model = t->iw.best_model;
+        t->iw.pose = t->iw.best_pose;
+        w->prior = w->best_prior;
+        if (limb_recombine(t, &t->iw.pose, &w->prior) > 0U) {
+            float r = 1.0f;
+            float score = pdb_icp(t, &t->iw.pose, PDB_ICP_ITERS, &r);
+            if (score < best_score) {
+                best_score = score;
+                best_rms = r;
+                t->iw.best_pose = t->iw.pose;
+                w->best_prior = w->prior;
+            }
+        }
+    }
+    {
+        float r = 1.0f;
+        float score;
+        t->model = t->iw.best_model;
+        t->iw.pose = t->iw.best_pose;
+        w->prior = w->best_prior;
+        score = pdb_icp(t, &t->iw.pose, PDB_POLISH_ITERS, &r);
+        if (score < best_score) {
+            best_score = score;
+            best_rms = r;
+            t->iw.best_pose = t->iw.pose;
+        }
+        if (t->params.height_m <= 0.0f) {
+            best_score = scale_search(t, c->floor_z, best_score, &best_rms);
+        }
+    }
+    *rms = best_rms;
+    return best_score;
+}
+
+/* Candidate n (an ICP fit of hypothesis k) into t->iw.best_* and
+ * t->pdb.best_prior, as pdb_finish takes it. */
+static bool cand_load(sk_tracker_t *t, uint32_t n, uint32_t k)
+{
+    sk_posedb_work_t *w = &t->pdb;
+    bool ok = (hyp_pose(t, &w->hyp[k], &w->best_prior) == SK_OK);
+    if (ok) {
+        t->iw.best_model = t->model;
+        t->iw.best_pose = w->cand_pose[n];
+    }
+    return ok;
+}
+
+/* Candidates n and m exchange their places. */
+static void cand_swap(sk_posedb_work_t *w, uint32_t n, uint32_t m)
+{
+    sk_pose_t p = w->cand_pose[n];
+    float h = w->cand_height[n];
+    float f = w->cand_fit[n];
+    float r = w->cand_rms[n];
+    uint32_t rec = w->cand_rec[n];
+    w->cand_pose[n] = w->cand_pose[m];
+    w->cand_height[n] = w->cand_height[m];
+    w->cand_fit[n] = w->cand_fit[m];
+    w->cand_rms[n] = w->cand_rms[m];
+    w->cand_rec[n] = w->cand_rec[m];
+    w->cand_pose[m] = p;
+    w->cand_height[m] = h;
+    w->cand_fit[m] = f;
+    w->cand_rms[m] = r;
+    w->cand_rec[m] = rec;
+}
+
+/* Stage 5: ICP fits of the best SK_POSEDB_REFINE (the candidates). The one
+ * with the lowest fit score and the best one heading more than 90 deg away
+ * from it (front/back: the skin model is front/back symmetric) are both
+ * finished (pdb_finish), since a 6-round ICP does not tell them apart where
+ * no database pose is near. The one turned round wins only when its finished
+ * score is lower and its limbs are clearly less implausible (chain_dev2 by
+ * PDB_TURN_DEV): on fit alone the heading is a near tie either way (a ready
+ * stance: the right heading by 20 %; two walking trials: the wrong one by
+ * 3-10 %), while a body fitted turned round bends its knees, elbows and feet
+ * as no database pose does. Candidate 0 is the winner; t->iw.best_* hold it. */
 static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
 {
     sk_posedb_work_t *w = &t->pdb;
     float best_score = 1.0e30f;
     float best_rms = 1.0f;
     uint32_t best_k = 0U;
+    uint32_t opp_k = SK_POSEDB_REFINE;
+    uint8_t cand_hyp[SK_POSEDB_REFINE];
     uint32_t k;
     sk_status_t st = SK_OK;
     w->n_cand = 0U;
@@ -1407,67 +1531,65 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
             w->cand_fit[n] = score;
             w->cand_rms[n] = rms;
             w->cand_rec[n] = w->hyp[k].pose;
+            cand_hyp[n] = (uint8_t)k;
             if (score < best_score) {
                 best_score = score;
                 best_rms = rms;
                 best_k = n;
-                w->stats.best_pose = w->hyp[k].pose;
-                w->stats.best_score = w->hyp[k].score;
-                t->iw.best_pose = t->iw.pose;
-                t->iw.best_model = t->model;
-                w->best_prior = w->prior;
             }
             w->n_cand++;
         }
     }
     if (w->n_cand == 0U) {
         st = SK_E_CANNOT_INIT;
-    }
-    /* a poor fit: its limbs from other database poses, then ICP again */
-    if ((st == SK_OK) && (best_rms > (PDB_RECOMB_RMS * pdb_len(&t->pdb)))) {
-        t->model = t->iw.best_model;
-        t->iw.pose = t->iw.best_pose;
-        w->prior = w->best_prior;
-        if (limb_recombine(t, &t->iw.pose, &w->prior) > 0U) {
-            float rms = 1.0f;
-            float score = pdb_icp(t, &t->iw.pose, PDB_ICP_ITERS, &rms);
-            if (score < best_score) {
-                best_score = score;
-                best_rms = rms;
-                t->iw.best_pose = t->iw.pose;
-                w->best_prior = w->prior;
+    } else {
+        float y0 = sk_posedb_heading(w->cand_pose[best_k].q[0]);
+        float opp_score = 1.0e30f;
+        for (k = 0U; k < w->n_cand; k++) {
+            if ((fabsf(wrap_pi(sk_posedb_heading(w->cand_pose[k].q[0]) - y0)) > 1.5707963f) &&
+                (w->cand_fit[k] < opp_score)) {
+                opp_score = w->cand_fit[k];
+                opp_k = k;
             }
         }
     }
-    if (st == SK_OK) {
-        float rms = 1.0f;
-        float score;
-        t->model = t->iw.best_model;
-        t->iw.pose = t->iw.best_pose;
-        w->prior = w->best_prior;
-        score = pdb_icp(t, &t->iw.pose, PDB_POLISH_ITERS, &rms);
-        if (score < best_score) {
-            best_score = score;
-            best_rms = rms;
-            t->iw.best_pose = t->iw.pose;
+    /* the best one heading the other way, finished into its place */
+    if ((st == SK_OK) && (opp_k < w->n_cand) && cand_load(t, opp_k, cand_hyp[opp_k])) {
+        float rms = w->cand_rms[opp_k];
+        float score = pdb_finish(t, c, w->cand_fit[opp_k], &rms);
+        w->cand_pose[opp_k] = t->iw.best_pose;
+        w->cand_height[opp_k] = t->iw.best_model.height_m;
+        w->cand_fit[opp_k] = score;
+        w->cand_rms[opp_k] = rms;
+    }
+    if ((st == SK_OK) && cand_load(t, best_k, cand_hyp[best_k])) {
+        uint32_t win = best_k;
+        best_score = pdb_finish(t, c, best_score, &best_rms);
+        w->cand_pose[best_k] = t->iw.best_pose;
+        w->cand_height[best_k] = t->iw.best_model.height_m;
+        w->cand_fit[best_k] = best_score;
+        w->cand_rms[best_k] = best_rms;
+        if ((opp_k < w->n_cand) && (w->cand_fit[opp_k] < best_score)) {
+            float dev_best = chain_dev2(t, &w->cand_pose[best_k]);
+            float dev_opp = chain_dev2(t, &w->cand_pose[opp_k]);
+            if ((dev_opp + PDB_TURN_DEV) < dev_best) {
+                win = opp_k;
+            }
         }
-        if (t->params.height_m <= 0.0f) {
-            best_score = scale_search(t, c->floor_z, best_score, &best_rms);
+        if (win == opp_k) {
+            best_score = w->cand_fit[opp_k];
+            best_rms = w->cand_rms[opp_k];
+            t->iw.best_pose = w->cand_pose[opp_k];
+            (void)sk_model_scale(t->model_ref, w->cand_height[opp_k], &t->iw.best_model);
         }
-        /* the polished winner is candidate 0 (it replaces its unpolished self) */
-        w->cand_pose[best_k] = w->cand_pose[0];
-        w->cand_height[best_k] = w->cand_height[0];
-        w->cand_fit[best_k] = w->cand_fit[0];
-        w->cand_rms[best_k] = w->cand_rms[0];
-        {
-            uint32_t r = w->cand_rec[best_k];
-            w->cand_rec[best_k] = w->cand_rec[0];
-            w->cand_rec[0] = r;
-        }
-        w->cand_pose[0] = t->iw.best_pose;
-        w->cand_height[0] = t->iw.best_model.height_m;
-        w->cand_fit[0] = best_score;
-        w->cand_rms[0] = best_rms;
+        w->stats.best_pose = w->cand_rec[win];
+        w->stats.best_score = w->hyp[cand_hyp[win]].score;
+        /* the winner is candidate 0 */
+        cand_swap(w, 0U, win);
+    } else if (st == SK_OK) {
+        st = SK_E_CANNOT_INIT;
+    } else {
+        /* no candidate */
     }
     w->stats.best_rms_m = best_rms;
     t->iw.best_rms_m = best_rms;
