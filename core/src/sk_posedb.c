@@ -1577,7 +1577,6 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
             }
         }
         if (win == opp_k) {
-            best_score = w->cand_fit[opp_k];
             best_rms = w->cand_rms[opp_k];
             t->iw.best_pose = w->cand_pose[opp_k];
             (void)sk_model_scale(t->model_ref, w->cand_height[opp_k], &t->iw.best_model);
