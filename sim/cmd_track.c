@@ -13,7 +13,7 @@
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: skeltrack track --model M --init tpose|kmeans|posedb|oracle [--posedb DB] [--no-update] [--init-hold]\n"
+            "usage: skeltrack track --model M --init tpose|kmeans|posedb|oracle [--posedb DB] [--no-update] [--no-init-hold]\n"
             "                       --in REC.(c3d|trc) [--in-extra CLUTTER.trc] [--out LABELED.(c3d|trc)]\n"
             "                       [--bvh SKEL.bvh] [--joints JOINTS.csv] [--truth TRUTH.csv]\n"
             "                       [--report REPORT.json] [--frame-log FRAMES.csv] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
@@ -24,9 +24,10 @@ static void usage(FILE *f)
             "--init posedb reads --posedb DB (default: posedb/<model>.skdb next to this program, else\n"
             "build/posedb/<model>.skdb; `make posedb` builds them; docs/posedb.md); --window N tracks\n"
             "its candidates over N frames and keeps the lowest lambda (paper IV-A; default 1).\n"
-            "--init-hold: the standing start also fits the model held to its template (feet flat,\n"
-            "wrists straight) and keeps that fit when it explains the points within 4 mm RMS of the\n"
-            "free fit; for subjects known to stand as the template does (docs/algorithms.md).\n");
+            "The standing start also fits the model held to its template (feet flat, wrists straight,\n"
+            "heading of the free fit) and keeps that fit when it explains the points within 4 mm RMS\n"
+            "of the free fit; --no-init-hold keeps the free fit alone (docs/algorithms.md 8.1;\n"
+            "--init-hold, the default, is still accepted).\n");
 }
 
 static int parse_up(const char *s, int *axis, int *sign)
@@ -74,6 +75,7 @@ int cmd_track(int argc, char **argv)
         }
         else if (!strcmp(a, "--no-update")) { o.update = 0; }
         else if (!strcmp(a, "--init-hold")) { o.init_hold = 1; }
+        else if (!strcmp(a, "--no-init-hold")) { o.init_hold = 0; }
         else if (!strcmp(a, "--in")) { NEEDV; o.in = v; }
         else if (!strcmp(a, "--in-extra")) { NEEDV; o.in_extra = v; }
         else if (!strcmp(a, "--out")) { NEEDV; o.out = v; }

@@ -95,6 +95,7 @@ void track_opts_default(track_opts_t *o)
     memset(o, 0, sizeof *o);
     o->init = "tpose";
     o->update = 1;
+    o->init_hold = 1;
     o->seed = 1;
     o->up = -1;
     o->up_sign = 1;
@@ -261,6 +262,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_str(&j, "method", o->init);
     json_int(&j, "frame", s->init_frame);
     json_num(&j, "time_ms", s->init_ms);
+    json_num(&j, "height_m", s->init_height_m);
     json_obj_end(&j);
     json_obj_begin(&j, "labeling");
     json_bool(&j, "scored", s->labels_meaningful);
@@ -515,6 +517,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         if ((res->flags & SK_RF_INIT) && s->init_frame < 0) {
             s->init_frame = f;
             s->init_ms = (t1 - t0) * 1e-3;
+            s->init_height_m = (double)t->model.height_m;
         }
         counted = s->init_frame >= 0;
         {

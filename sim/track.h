@@ -26,7 +26,7 @@ typedef struct {
     const char *posedb;      /* pose database for --init posedb (NULL: posedb_default_path) */
     int posedb_window;       /* --init posedb: frames its candidates are tracked over (0: default) */
     int update;              /* 1: Kalman update step on */
-    int init_hold;           /* 1: standing start held to the template (--init-hold) */
+    int init_hold;           /* 1 (default): standing start also held to the template; 0: --no-init-hold */
     uint64_t seed;           /* shuffle seed */
     int up;                  /* -1 auto, else axis 0..2 */
     int up_sign;
@@ -40,6 +40,7 @@ typedef struct {
     double rate_hz;
     long init_frame;         /* frame where tracking first started, -1 never */
     double init_ms;          /* time of the successful initialization step */
+    double init_height_m;    /* the subject height the start scaled the model to */
     long lost_events;
     long frames_with_pose;
     eval_label_t lab;

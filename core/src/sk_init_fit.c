@@ -30,12 +30,23 @@ sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t
     return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
 }
 
+static float fit_score(sk_tracker_t *t, const sk_pose_t *pose, float len, bool limbs_only, float *rms_out);
+
 float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
 {
-    return sk_init_fit_score_at(t, pose, 1.0f, rms_out);
+    return fit_score(t, pose, 1.0f, true, rms_out);
 }
 
 float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, float *rms_out)
+{
+    return fit_score(t, pose, len, false, rms_out);
+}
+
+/* The fit score of pose: mean squared skin distance of the points to their
+ * most likely segments (capped), plus a term per segment no point rides;
+ * limbs_only: only limb segments and the head count as empty (a short trunk
+ * or neck segment without a marker of its own is common). */
+static float fit_score(sk_tracker_t *t, const sk_pose_t *pose, float len, bool limbs_only, float *rms_out)
 {
     float cap = FIT_ERR_CAP_M * len;
     float sum = 0.0f;
@@ -53,7 +64,7 @@ float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, fl
             sk_vec3_t a;
             sk_vec3_t b;
             float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+                        uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
             float e;
             sk_frames_bone(&t->model, &t->frames, s, &a, &b);
             e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
@@ -64,7 +75,9 @@ float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, fl
         }
     }
     for (j = 0U; (j < t->model.n_segments) && (j < SK_MAX_SEGMENTS); j++) {
-        occupied += occ[j];
+        const sk_segment_t *sg = &t->model.seg[j];
+        bool counts = !limbs_only || (sg->limb_level > 0U) || (sg->role == (uint8_t)SK_ROLE_HEAD);
+        occupied += counts ? occ[j] : 1U;
     }
     if (n == 0U) {
         *rms_out = cap;
@@ -118,7 +131,7 @@ void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const
         for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
             if (t->obs_state[j] == SK_OBS_VALID) {
                 float lik;
-                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+                            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
                 if (lik >= c->lik_use) {
                     t->tg[n_tg].segment = s;
                     t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);

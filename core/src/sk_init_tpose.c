@@ -34,7 +34,9 @@
 #define TP_FLOOR_W 0.1f        /* weight of the below-floor term in the score */
 #define TP_PRIOR_W 0.01f       /* held fits: prior on every joint, m^2/rad^2 */
 #define TP_REST_END_W 1.0f     /* held fits: weight pulling hands and feet to rest */
-#define TP_HELD_SLACK_M 0.004f /* the held fit wins within this much RMS of the free one */
+#define TP_HELD_SLACK_M 0.004f
+#define TP_COARSE_MAX 33U      /* coarse hypotheses: 11 headings x 3 arm poses */
+#define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */ /* the held fit wins within this much RMS of the free one */
 
 /* ICP fit of t->model at *pose to the valid points; returns the score.
  * held: the fit is held to its starting pose (a weak prior on every joint,
@@ -195,15 +197,15 @@ typedef struct {
 } tp_best_t;
 
 /* Fit one hypothesis and keep it when it beats *b. */
-static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float yaw, uint32_t arm, float h,
+static float try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float yaw, uint32_t arm, float h,
                            float dz)
 {
     static const float arm_deg[3] = {0.0f, 45.0f, 90.0f};
     int32_t la = sk_model_find_segment(t->model_ref, "l_upperarm");
     int32_t ra = sk_model_find_segment(t->model_ref, "r_upperarm");
     float rms = 1.0f;
+    float score = 1.0e30f;
     if ((arm < 3U) && (sk_model_scale(t->model_ref, h, &t->model) == SK_OK)) {
-        float score;
         place_hypothesis(t, c, yaw, arm_deg[arm] * 0.017453293f, la, ra, h, dz);
         score = icp_fit(t, &t->iw.pose, TP_ICP_ITERS, b->held, &rms);
         if (b->held) {
@@ -220,11 +222,49 @@ static void try_hypothesis(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, f
             t->iw.best_model = t->model;
         }
     }
+    return score;
+}
+
+/* |a - b| as an angle in [0, pi]. */
+static float heading_diff(float a, float b)
+{
+    float d = fmodf(fabsf(a - b), 6.2831853f);
+    if (d > 3.1415927f) {
+        d = 6.2831853f - d;
+    }
+    return d;
+}
+
+/* Front or back [skeltrack]: the skin model is front/back symmetric but for
+ * the feet, so a coarse fit turned round can score as well as the right one
+ * (or better, by which segments happen to get a point). When the best
+ * coarse hypothesis heading the other way scores within TP_FB_TOL of the
+ * best, the feet decide: a standing subject's lowest points lie ahead of its
+ * centre (c->yaw_feet); the hypothesis facing that way is made the best. */
+static void front_back(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float h0, const float *rec_yaw,
+                       const uint8_t *rec_arm, const float *rec_score, uint32_t n_rec)
+{
+    float best_yaw = b->yaw;
+    float o_score = 1.0e30f;
+    uint32_t o = n_rec;
+    uint32_t k;
+    for (k = 0U; k < n_rec; k++) {
+        if ((heading_diff(rec_yaw[k], best_yaw) > 1.5707963f) && (rec_score[k] < o_score)) {
+            o_score = rec_score[k];
+            o = k;
+        }
+    }
+    if ((o < n_rec) && (o_score <= (TP_FB_TOL * b->score)) && (heading_diff(best_yaw, c->yaw_feet) > 1.5707963f) &&
+        (heading_diff(rec_yaw[o], c->yaw_feet) < 1.5707963f)) {
+        b->score = 1.0e30f;
+        (void)try_hypothesis(t, c, b, rec_yaw[o], rec_arm[o], h0, 0.0f);
+    }
 }
 
 /* The whole search (coarse headings and arm poses, fine scale, height and
  * heading, a long polish), its winner in t->iw.best_pose / best_model. */
-static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed_h, tp_best_t *b)
+static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed_h, const float *yaw_free,
+                      tp_best_t *b)
 {
     static const float fine_scale[5] = {0.94f, 0.97f, 1.0f, 1.03f, 1.06f};
     static const float fine_dz[5] = {-0.05f, -0.025f, 0.0f, 0.025f, 0.05f};
@@ -234,6 +274,10 @@ static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed
     uint32_t ia;
     uint32_t n_arm = 1U;
     bool biped = (ref->body == (uint32_t)SK_BODY_BIPED);
+    float rec_yaw[TP_COARSE_MAX];
+    uint8_t rec_arm[TP_COARSE_MAX];
+    float rec_score[TP_COARSE_MAX];
+    uint32_t n_rec = 0U;
     b->score = 1.0e30f;
     b->rms = 1.0f;
     b->yaw = 0.0f;
@@ -248,15 +292,31 @@ static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed
      * pose, the estimated height */
     for (k = 0U; k < 11U; k++) {
         float yaw = c->yaw + (0.78539816f * (float)k);
+        bool use = (k < 8U) || (biped && c->have_feet);
         if (k >= 8U) {
             /* and around the heading the feet give */
             yaw = c->yaw_feet + (0.35f * ((float)k - 9.0f));
         }
-        if ((k < 8U) || (biped && c->have_feet)) {
+        if (yaw_free != NULL) {
+            /* held: the free fit's heading and its neighbours only; holding
+             * the legs to the template must not turn a striding subject round */
+            use = (k >= 8U);
+            yaw = *yaw_free + (0.35f * ((float)k - 9.0f));
+        }
+        if (use) {
             for (ia = 0U; ia < n_arm; ia++) {
-                try_hypothesis(t, c, b, yaw, ia, h0, 0.0f);
+                float sc = try_hypothesis(t, c, b, yaw, ia, h0, 0.0f);
+                if (n_rec < TP_COARSE_MAX) {
+                    rec_yaw[n_rec] = yaw;
+                    rec_arm[n_rec] = (uint8_t)ia;
+                    rec_score[n_rec] = sc;
+                    n_rec++;
+                }
             }
         }
+    }
+    if ((yaw_free == NULL) && biped && c->have_feet && (b->score < 1.0e29f)) {
+        front_back(t, c, b, h0, rec_yaw, rec_arm, rec_score, n_rec);
     }
     /* fine: scale, height above the floor (which the cylinders of legs and
      * trunk hardly constrain on their own) and heading around the winner */
@@ -266,14 +326,14 @@ static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed
         for (k = 0U; k < 5U; k++) {
             for (iz = 0U; iz < 5U; iz++) {
                 if (((k != 2U) || (iz != 2U)) && (!fixed_h || (k == 2U))) {
-                    try_hypothesis(t, c, b, b->yaw, b->arm, h1 * fine_scale[k], fine_dz[iz]);
+                    (void)try_hypothesis(t, c, b, b->yaw, b->arm, h1 * fine_scale[k], fine_dz[iz]);
                 }
             }
         }
         {
             float yaw1 = b->yaw;
             for (k = 0U; k < 2U; k++) {
-                try_hypothesis(t, c, b, yaw1 + fine_yaw[k], b->arm, b->h, b->dz);
+                (void)try_hypothesis(t, c, b, yaw1 + fine_yaw[k], b->arm, b->h, b->dz);
             }
         }
         /* polish the winner with a longer ICP */
@@ -318,7 +378,7 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
     }
     if (st == SK_OK) {
         b.held = false;
-        tp_search(t, &c, h0, fixed_h, &b);
+        tp_search(t, &c, h0, fixed_h, NULL, &b);
         /* the same search held to the template: a standing subject is
          * closer to it than a free fit of two or three markers per limb
          * segment says, so it wins unless the points fit it clearly worse
@@ -327,7 +387,7 @@ sk_status_t sk_init_tpose(sk_tracker_t *t, sk_pose_t *pose)
             sk_pose_t free_pose = t->iw.best_pose;
             tp_best_t bh;
             bh.held = true;
-            tp_search(t, &c, h0, fixed_h, &bh);
+            tp_search(t, &c, h0, fixed_h, &b.yaw, &bh);
             if ((bh.score < 1.0e29f) && (bh.rms <= (b.rms + TP_HELD_SLACK_M))) {
                 b = bh;
             } else {

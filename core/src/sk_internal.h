@@ -17,7 +17,7 @@ void sk_kalman_marker_start(sk_marker_t *mk, sk_vec3_t local_m, float init_var);
 void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t local_m, float dt_s);
 /* Association statistics and the change of segment; returns true when the
  * marker moved to another segment. */
-bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z, float dt_s);
+bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, sk_vec3_t z, float dt_s);
 /* The other segments a marker on segment seg is compared with. */
 void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
 
@@ -61,11 +61,14 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose);
 sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z);
 /* Score of t->model at pose against the valid points: mean squared distance
  * of each point from the skin of its best segment (capped), plus a term for
- * segments no point lies on; *rms_out gets the RMS distance. Updates
- * t->frames. */
+ * each limb segment or head no point lies on (a short trunk or neck segment
+ * often carries no marker of its own: counting it made the standing start
+ * prefer fits turned round or of the wrong size that happen to put a point
+ * on it); *rms_out gets the RMS distance. Updates t->frames. */
 float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out);
 /* The same with its distances (the residual cap, the empty-segment term)
- * scaled by len, for bodies smaller than a person or a sheep. */
+ * scaled by len, for bodies smaller than a person or a sheep; every segment
+ * counts as empty there (the pose-database start). */
 float sk_init_fit_score_at(sk_tracker_t *t, const sk_pose_t *pose, float len, float *rms_out);
 
 /* The ICP of the model-fitting starts: c->iters rounds (at most

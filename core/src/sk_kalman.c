@@ -68,14 +68,63 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m)
     for (s = 0U; s < SK_ALT_SEGS; s++) {
         mk->alt_spread[s] = -1.0f;
     }
+    for (s = 0U; s < (1U + SK_ALT_SEGS); s++) {
+        mk->rig_partner[s] = -1;
+        mk->rig_n[s] = 0U;
+        mk->rig_mean[s] = 0.0f;
+        mk->rig_spread[s] = 0.0f;
+    }
 }
+
+/* a marker whose distance to its own segment's partner spreads this much
+ * (RMS, m) and seg_switch_ratio times more than to an alternative's partner
+ * rides that alternative */
+#define SK_RIGID_MIN_M 0.01f
 
 static sk_vec3_t to_local(const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
 {
     return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(z, f->pos_m[seg]));
 }
 
-bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z, float dt_s)
+/* Slot k of marker id's rigidity statistics on segment seg: its partner (a
+ * marker labeled this frame on seg, lowest id first, kept while it stays on
+ * seg) and the running mean and spread of the distance to it. */
+static void rigid_slot(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, uint32_t k, uint32_t seg, sk_vec3_t z,
+                       float a)
+{
+    int16_t pj = mk->rig_partner[k];
+    if ((pj >= 0) && (((uint32_t)pj >= t->n_markers) || (t->marker[pj].active == 0U) ||
+                      (t->marker[pj].segment != seg))) {
+        pj = -1;
+    }
+    if (pj < 0) {
+        uint32_t j;
+        mk->rig_n[k] = 0U;
+        for (j = 0U; (j < t->n_markers) && (pj < 0); j++) {
+            if ((j != id) && (t->marker[j].active != 0U) && (t->marker[j].segment == seg) && (t->marker_obs[j] >= 0)) {
+                pj = (int16_t)j;
+            }
+        }
+        mk->rig_partner[k] = pj;
+    }
+    if ((pj >= 0) && (t->marker_obs[pj] >= 0)) {
+        float d = sk_vec3_dist(z, t->obs[t->marker_obs[pj]]);
+        if (mk->rig_n[k] == 0U) {
+            mk->rig_mean[k] = d;
+            mk->rig_spread[k] = 0.0f;
+        } else {
+            float e;
+            mk->rig_mean[k] += a * (d - mk->rig_mean[k]);
+            e = d - mk->rig_mean[k];
+            mk->rig_spread[k] = ((1.0f - a) * mk->rig_spread[k]) + (a * e * e);
+        }
+        if (mk->rig_n[k] < 0xFFFFU) {
+            mk->rig_n[k]++;
+        }
+    }
+}
+
+bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, sk_vec3_t z, float dt_s)
 {
     const sk_params_t *p = &t->params;
     const sk_frames_t *f = &t->frames;
@@ -84,6 +133,7 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z,
     uint32_t bk = 0U;
     uint32_t k;
     bool moved = false;
+    bool rigid = false;
     sk_vec3_t y = to_local(f, mk->segment, z);
     if (a > 1.0f) {
         a = 1.0f;
@@ -103,10 +153,34 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, const sk_tracker_t *t, sk_vec3_t z,
             bk = k;
         }
     }
+    /* rigidity against one partner on the own segment and on each
+     * alternative: pose-free, so it works where the pose of the segments
+     * involved is poorly held (a marker near a joint, taken for the
+     * neighbour's, leaves that neighbour short of markers, and the frames
+     * the spreads above are measured in go wrong with it) */
+    {
+        float judge_n = (2.0f * p->seg_tau_s) / ((dt_s > 0.0f) ? dt_s : 0.01f);
+        float rbest = -1.0f;
+        uint32_t rk = 0U;
+        rigid_slot(mk, id, t, 0U, mk->segment, z, a);
+        for (k = 0U; k < mk->n_alt; k++) {
+            rigid_slot(mk, id, t, 1U + k, mk->alt_seg[k], z, a);
+            if (((float)mk->rig_n[1U + k] > judge_n) && ((rbest < 0.0f) || (mk->rig_spread[1U + k] < rbest))) {
+                rbest = mk->rig_spread[1U + k];
+                rk = k;
+            }
+        }
+        if ((rbest >= 0.0f) && ((float)mk->rig_n[0] > judge_n) &&
+            (mk->rig_spread[0] > (SK_RIGID_MIN_M * SK_RIGID_MIN_M)) &&
+            (mk->rig_spread[0] > (p->seg_switch_ratio * rbest))) {
+            rigid = true;
+            bk = rk;
+        }
+    }
     /* judge only after about two time constants of data */
-    if ((best >= 0.0f) && (((float)mk->seen_frames * dt_s) > (2.0f * p->seg_tau_s)) &&
-        (mk->spread_own > (p->seg_switch_min_m * p->seg_switch_min_m)) &&
-        (mk->spread_own > (p->seg_switch_ratio * best))) {
+    if (rigid || ((best >= 0.0f) && (((float)mk->seen_frames * dt_s) > (2.0f * p->seg_tau_s)) &&
+                  (mk->spread_own > (p->seg_switch_min_m * p->seg_switch_min_m)) &&
+                  (mk->spread_own > (p->seg_switch_ratio * best)))) {
         uint8_t ns = mk->alt_seg[bk];
         sk_vec3_t nm = mk->alt_mean[bk];
         mk->segment = ns;

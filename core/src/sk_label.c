@@ -20,6 +20,14 @@
 #define SK_MOVE_RATIO 0.25f
 /* ... in this many frames in a row */
 #define SK_MOVE_FRAMES 3U
+/* two lost markers equally near a returning point: the one whose distances to
+ * the markers seen on its segment match within this RMS takes it */
+#define LOST_DIST_TOL_M 0.015f
+/* a candidate whose distances to the markers seen on a lost marker's segment
+ * match that marker's offsets within this RMS (m) is that marker */
+#define LOST_FIT_TOL_M 0.01f
+/* ... seen for this long (s): a returning marker needs no new_marker_s */
+#define LOST_RETURN_S 0.05f
 
 /* Assign rows (markers, predicted positions pred[], gates gate[]) to the
  * still-unlabeled valid observations; returns the number of labels made.
@@ -318,13 +326,51 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
     c->pos_m = z;
 }
 
+/* Mean squared mismatch between the distances of z to the markers labeled in
+ * this frame on marker m's segment and the distances of m's offset to theirs
+ * (pose-free: distances within one rigid segment do not depend on its pose);
+ * *n_out partners. 0 with no partner. */
+static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3_t z, uint32_t *n_out)
+{
+    const sk_marker_t *mk = &t->marker[m];
+    float sum = 0.0f;
+    uint32_t n = 0U;
+    uint32_t k;
+    for (k = 0U; k < t->n_markers; k++) {
+        const sk_marker_t *pk = &t->marker[k];
+        int16_t o = t->marker_obs[k];
+        if ((k != m) && (pk->active != 0U) && (pk->segment == mk->segment) && (o >= 0) &&
+            ((uint32_t)o < t->n_valid)) {
+            float e = sk_vec3_dist(z, t->obs[o]) - sk_vec3_dist(mk->off_m, pk->off_m);
+            sum += e * e;
+            n++;
+        }
+    }
+    *n_out = n;
+    return (n > 0U) ? (sum / (float)n) : 0.0f;
+}
+
+/* z is lost marker m coming back, by distances alone: z's distances to the
+ * markers seen on m's segment match m's offset's to theirs within
+ * LOST_FIT_TOL_M RMS (half that with a single one: a sphere, not a point). */
+static bool lost_fits_partners(const sk_tracker_t *t, uint32_t m, sk_vec3_t z)
+{
+    uint32_t n = 0U;
+    float e = offset_distance_mismatch(t, m, z, &n);
+    float tol = (n >= 2U) ? LOST_FIT_TOL_M : (0.5f * LOST_FIT_TOL_M);
+    return (n >= 1U) && (e < (tol * tol));
+}
+
 /* The unlabeled existing marker whose skeleton-predicted position is nearest
  * to z, within reacquire_m; -1 when there is none, -2 when a second lost
  * marker is about as near (ambiguous). A point that rides the body where a
- * lost marker should be is that marker coming back. */
+ * lost marker should be is that marker coming back. Two lost markers about as
+ * near (a segment whose pose is poorly held while they were away) are told
+ * apart by their distances to the markers seen on their segment. */
 static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
 {
     int32_t best = -1;
+    int32_t sec = -1;
     float r2 = t->params.reacquire_m * t->params.reacquire_m;
     float bd = r2;
     float second = r2;
@@ -335,10 +381,12 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
             float d2 = sk_vec3_dist2(z, sk_frames_point(&t->frames, mk->segment, mk->off_m));
             if (d2 < bd) {
                 second = bd;
+                sec = best;
                 bd = d2;
                 best = (int32_t)m;
             } else if (d2 < second) {
                 second = d2;
+                sec = (int32_t)m;
             } else {
                 /* further */
             }
@@ -346,7 +394,18 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
     }
     /* two lost markers about as near: do not guess which one it is */
     if ((best >= 0) && !(bd < (0.5f * second))) {
-        best = -2;
+        uint32_t nb = 0U;
+        uint32_t ns = 0U;
+        float eb = offset_distance_mismatch(t, (uint32_t)best, z, &nb);
+        float es = (sec >= 0) ? offset_distance_mismatch(t, (uint32_t)sec, z, &ns) : 0.0f;
+        float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M;
+        if ((nb > 0U) && (ns > 0U) && (eb < tol2) && (eb < (0.25f * es))) {
+            /* best fits its segment's markers, the other does not */
+        } else if ((nb > 0U) && (ns > 0U) && (es < tol2) && (es < (0.25f * eb))) {
+            best = sec;
+        } else {
+            best = -2;
+        }
     }
     return best;
 }
@@ -425,13 +484,19 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                     if ((c->frames >= 20U) && (c->local_spread > (0.02f * 0.02f))) {
                         /* it does not ride this segment: start over on the best one now */
                         c->active = 0U;
-                    } else if ((age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
-                               (c->local_spread < (0.01f * 0.01f)) &&
-                               (lost_marker_near(t, z) != -2) &&
-                               ((t->n_markers < SK_MAX_MARKERS) || (lost_marker_near(t, z) >= 0))) {
-                        promote(t, c, j);
-                    } else {
-                        /* keep following it */
+                    }
+                    if ((c->active != 0U) && (age_s >= LOST_RETURN_S)) {
+                        int32_t lost = lost_marker_near(t, z);
+                        /* it rides its segment's frame, or it is a lost marker
+                         * coming back: its distances to the markers seen on that
+                         * marker's segment are the offsets' (pose-free: the frame
+                         * of a segment that lost markers may have drifted) */
+                        bool rides = (age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
+                                     (c->local_spread < (0.01f * 0.01f));
+                        bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
+                        if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
+                            promote(t, c, j);
+                        }
                     }
                 }
             } else {
@@ -441,7 +506,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                         float lik;
                         sk_candidate_t *c = &t->cand[k];
                         c->active = 1U;
-                        c->segment = (uint8_t)sk_segment_best(&t->model, &t->frames, z, &lik);
+                        c->segment = (uint8_t)sk_segment_ridden(&t->model, &t->frames, z, &lik);
                         c->frames = 1U;
                         c->first_us = t_us;
                         c->local_mean = sk_mat3_tmulv(t->frames.rmat[c->segment],

@@ -1403,8 +1403,9 @@ static float chain_dev2(sk_tracker_t *t, const sk_pose_t *pose)
         for (i = 0U; i < w->db.n_poses; i++) {
             float d = 0.0f;
             uint32_t s;
-            for (s = 0U; (s < m->n_segments) && (d < best); s++) {
-                if (w->chain[s] == (int32_t)ch) {
+            for (s = 0U; s < m->n_segments; s++) {
+                /* once past the best so far this record cannot win */
+                if ((w->chain[s] == (int32_t)ch) && (d < best)) {
                     sk_quat_t q;
                     if (db_quat(&w->db, i, s, &q) != SK_OK) {
                         q = sk_quat_identity();
@@ -1516,6 +1517,9 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
     uint32_t opp_k = SK_POSEDB_REFINE;
     uint8_t cand_hyp[SK_POSEDB_REFINE];
     uint32_t k;
+    for (k = 0U; k < SK_POSEDB_REFINE; k++) {
+        cand_hyp[k] = 0U;
+    }
     sk_status_t st = SK_OK;
     w->n_cand = 0U;
     for (k = 0U; (k < w->n_hyp) && (k < SK_POSEDB_REFINE); k++) {

@@ -27,6 +27,31 @@ float sk_segment_likelihood(const sk_model_t *m, const sk_frames_t *f, uint32_t 
     return lik;
 }
 
+/* How far z lies beyond the ends of segment seg's bone, along the bone (m). */
+static float bone_overshoot(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z)
+{
+    sk_vec3_t a;
+    sk_vec3_t b;
+    sk_vec3_t ab;
+    float len2;
+    float o = 0.0f;
+    sk_frames_bone(m, f, seg, &a, &b);
+    ab = sk_vec3_sub(b, a);
+    len2 = sk_vec3_norm2(ab);
+    if (len2 > (SK_EPS * SK_EPS)) {
+        float len = sqrtf(len2);
+        float u = sk_vec3_dot(sk_vec3_sub(z, a), ab) / len; /* along the bone, m */
+        if (u < 0.0f) {
+            o = -u;
+        } else if (u > len) {
+            o = u - len;
+        } else {
+            /* beside the bone */
+        }
+    }
+    return o;
+}
+
 uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
 {
     uint32_t best = 0U;
@@ -36,6 +61,31 @@ uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z,
         for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
             float l = sk_segment_likelihood(m, f, s, z);
             if (l > bl) {
+                bl = l;
+                best = s;
+            }
+        }
+    }
+    if (lik_out != NULL) {
+        *lik_out = (bl > 0.0f) ? bl : 0.0f;
+    }
+    return best;
+}
+
+uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
+{
+    uint32_t best = 0U;
+    float bl = -1.0f;
+    if ((m != NULL) && (f != NULL)) {
+        uint32_t s;
+        float bscore = -1.0f;
+        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+            float l = sk_segment_likelihood(m, f, s, z);
+            float sigma = (0.5f * m->seg[s].radius_m) + 0.01f;
+            float o = bone_overshoot(m, f, s, z) / sigma; /* sigma >= 0.01 */
+            float score = l * expf(-0.5f * o * o);
+            if (score > bscore) {
+                bscore = score;
                 bl = l;
                 best = s;
             }

@@ -48,7 +48,7 @@ static void params_fill(sk_params_t *p)
     p->height_m = 0.0f;
     p->init_max_rms_m = 0.05f;
     p->init_window = 1U;
-    p->init_hold = false;
+    p->init_hold = true;
     sk_solve_params_default(&p->solve);
 }
 
@@ -214,7 +214,7 @@ static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
     for (j = 0U; j < t->n_valid; j++) {
         if ((t->obs_state[j] == SK_OBS_VALID) && (t->n_markers < SK_MAX_MARKERS)) {
             float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            uint32_t s = sk_segment_ridden(&t->model, &t->frames, t->obs[j], &lik);
             if (lik >= t->params.lik_init_min) {
                 uint32_t id = t->n_markers;
                 sk_marker_t *mk = &t->marker[id];
@@ -345,7 +345,7 @@ static void update_markers(sk_tracker_t *t)
                 } else {
                     sk_kalman_marker_update(mk, &t->params, y, t->dt_s);
                 }
-                if (sk_kalman_marker_assoc(mk, t, z, t->dt_s)) {
+                if (sk_kalman_marker_assoc(mk, m, t, z, t->dt_s)) {
                     t->count.segment_changes++;
                 }
             }

@@ -335,21 +335,25 @@ static void test_convert_errors(void **state)
     expect_one_line_error(p, args);
 }
 
-/* --init-hold: on a synthetic subject standing as the template, the start
- * held to it leaves the markers' offsets, and so the joints, closer to the
- * truth than the free fit (tuning seed 670 of docs/results.md). */
+/* The held standing start (the default; --no-init-hold switches it off): on
+ * a synthetic subject standing as the template, the start held to it leaves
+ * the markers' offsets, and so the joints, closer to the truth than the free
+ * fit (tuning seed 670 of docs/results.md); --init-hold is the default. */
 static void test_track_init_hold(void **state)
 {
-    double e_free, e_held;
+    double e_free, e_held, e_flag;
     (void)state;
     assert_int_equal(run_tmp("synth --model human --motion mixed --seconds 8 --seed 670 --out %s/hold.c3d --truth %s/hold.csv"), 0);
-    assert_int_equal(run_tmp("track --model human --init tpose --in %s/hold.c3d --truth %s/hold.csv"), 0);
+    assert_int_equal(run_tmp("track --model human --init tpose --no-init-hold --in %s/hold.c3d --truth %s/hold.csv"), 0);
     e_free = field("joint_error_mean_m");
-    assert_int_equal(run_tmp("track --model human --init tpose --init-hold --in %s/hold.c3d --truth %s/hold.csv"), 0);
+    assert_int_equal(run_tmp("track --model human --init tpose --in %s/hold.c3d --truth %s/hold.csv"), 0);
     e_held = field("joint_error_mean_m");
     assert_true(field("labeling_accuracy") >= 0.995);
+    assert_int_equal(run_tmp("track --model human --init tpose --init-hold --in %s/hold.c3d --truth %s/hold.csv"), 0);
+    e_flag = field("joint_error_mean_m");
     assert_true(e_held < 0.015);
     assert_true(e_held < 0.7 * e_free);
+    assert_true(e_flag == e_held);
 }
 
 /* The travel measure of `track`: a synthetic walk tracked from its truth

@@ -325,7 +325,7 @@ static int run_assoc(bool on_upper, sk_marker_t *mk, sk_vec3_t *true_local, floa
         sk_fk(m, &pose, &T.frames);
         z = sk_frames_point(&T.frames, (uint32_t)truth_seg, loc);
         mk->seen_frames++; /* what update_markers does before calling assoc */
-        if (sk_kalman_marker_assoc(mk, &T, z, DT)) {
+        if (sk_kalman_marker_assoc(mk, 0U, &T, z, DT)) {
             moves++;
             if (*moved_at_s < 0.0f) *moved_at_s = t;
         }
@@ -371,6 +371,78 @@ static void test_assoc_stays_on_own_segment(void **state)
     assert_true(mk.spread_own < 1e-8f);
 }
 
+/*
+ * Rigidity by distance (algorithms.md 6.2): a marker on the upper arm near the
+ * elbow, taken for the forearm's, while the skeleton's frames are of no use
+ * (held at the rest pose, as a segment short of markers would leave them): the
+ * frame spreads cannot tell, but its distance to a forearm marker changes as
+ * the elbow bends and the one to an upper-arm marker does not. It must move to
+ * the upper arm; with the partners on the forearm alone it must not.
+ */
+static int run_rigid(bool partner_on_upper, sk_marker_t **out)
+{
+    const sk_model_t *m = sk_model_human();
+    sk_params_t p;
+    int32_t ua = sk_model_find_segment(m, "l_upperarm");
+    int32_t fa = sk_model_find_segment(m, "l_forearm");
+    sk_vec3_t loc_test = sk_vec3(0.045f, 0.0f, -0.27f);   /* upper arm, near the elbow */
+    sk_vec3_t loc_ua = sk_vec3(-0.045f, 0.0f, -0.10f);    /* upper-arm partner */
+    sk_vec3_t loc_fa = sk_vec3(0.035f, 0.0f, -0.15f);     /* forearm partner */
+    sk_frames_t truth;
+    sk_pose_t rest, pose;
+    int i, moves = 0;
+    uint32_t k;
+    sk_params_default(&p);
+    assert_int_equal(sk_tracker_init(&T, &p, m), SK_OK);
+    sk_pose_rest(m, &rest);
+    sk_fk(m, &rest, &T.frames); /* frozen: the frames never follow */
+    T.n_markers = 3U;
+    for (k = 0U; k < 3U; k++) {
+        sk_marker_t *mk = &T.marker[k];
+        uint32_t seg = (k == 0U) ? (uint32_t)(partner_on_upper ? ua : fa) : (uint32_t)fa;
+        memset(mk, 0, sizeof *mk);
+        mk->active = 1U;
+        mk->segment = (uint8_t)seg;
+        sk_kalman_marker_start(mk, sk_vec3(0.0f, 0.0f, 0.0f), p.kf_init_var);
+        sk_kalman_marker_alts(mk, m);
+        T.marker_obs[k] = (int16_t)k;
+    }
+    T.n_valid = 3U;
+    pose = rest;
+    for (i = 1; i < 1000; i++) {
+        float t = (float)i * DT;
+        sk_vec3_t z;
+        pose.q[ua] = sk_quat_from_rotvec(sk_vec3(0.4f * sinf(2.0f * t), 0.0f, 0.0f));
+        pose.q[fa] = sk_quat_from_rotvec(sk_vec3(0.0f, -0.8f + 0.5f * cosf(3.14159265f * t), 0.0f));
+        sk_fk(m, &pose, &truth);
+        T.obs[0] = sk_frames_point(&truth, T.marker[0].segment, (T.marker[0].segment == (uint8_t)ua) ? loc_ua : loc_fa);
+        T.obs[1] = sk_frames_point(&truth, (uint32_t)fa, sk_vec3(-0.035f, 0.0f, -0.05f));
+        z = sk_frames_point(&truth, (uint32_t)ua, loc_test);
+        T.obs[2] = z;
+        T.marker[2].seen_frames++;
+        if (sk_kalman_marker_assoc(&T.marker[2], 2U, &T, z, DT)) {
+            moves++;
+        }
+    }
+    (void)loc_fa;
+    *out = &T.marker[2];
+    return moves;
+}
+
+static void test_assoc_rigid_by_distance(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    sk_marker_t *mk;
+    (void)state;
+    /* an upper-arm partner: the distance to it is constant, to the forearm's not */
+    assert_true(run_rigid(true, &mk) >= 1);
+    assert_int_equal(mk->segment, (uint8_t)sk_model_find_segment(m, "l_upperarm"));
+    /* no upper-arm partner: nothing to be rigid with, it stays on the forearm
+     * (the frozen frames alone do not make it move) */
+    (void)run_rigid(false, &mk);
+    assert_int_equal(mk->segment, (uint8_t)sk_model_find_segment(m, "l_forearm"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -382,6 +454,7 @@ int main(void)
         cmocka_unit_test(test_update_off_keeps_offsets),
         cmocka_unit_test(test_assoc_moves_to_riding_segment),
         cmocka_unit_test(test_assoc_stays_on_own_segment),
+        cmocka_unit_test(test_assoc_rigid_by_distance),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

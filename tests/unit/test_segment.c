@@ -208,12 +208,62 @@ static void test_best_finds_segment(void **state)
     }
 }
 
+/* sk_segment_ridden (algorithms.md 1a): points on the foot's skin near the
+ * ankle (0-8 % along its bone, 0.8-1.4 radii out) are often as likely on the
+ * shank, whose bone ends at the same ankle with a larger radius: by L alone 39 of
+ * these 96 go to the shank; those that lie beyond the shank's end ride the foot.
+ * A point beside the middle of a bone keeps its segment, and a non-finite point
+ * gets likelihood 0. */
+static void test_ridden_beside_not_beyond(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    sk_pose_t pose;
+    sk_frames_t f;
+    int32_t foot = sk_model_find_segment(m, "l_foot");
+    int32_t shank = sk_model_find_segment(m, "l_shank");
+    uint32_t k, rb, rr;
+    float lb, lr;
+    int beside_foot = 0, best_shank = 0;
+    (void)state;
+    sk_pose_rest(m, &pose);
+    sk_fk(m, &pose, &f);
+    for (k = 0U; k < 8U * 3U * 4U; k++) {
+        float tt = 0.04f * (float)((k / 8U) % 3U);
+        float dist = m->seg[foot].radius_m * (0.8f + (0.2f * (float)(k / 24U)));
+        sk_vec3_t z = skin_world(m, &f, (uint32_t)foot, tt, (float)(k % 8U) * 0.785398f, dist);
+        rb = sk_segment_best(m, &f, z, &lb);
+        rr = sk_segment_ridden(m, &f, z, &lr);
+        /* the likelihood reported is L of the segment chosen */
+        assert_true(fabsf(lr - sk_segment_likelihood(m, &f, rr, z)) < 1e-6f);
+        if (rb == (uint32_t)shank) {
+            best_shank++;
+            beside_foot += (rr == (uint32_t)foot) ? 1 : 0;
+        }
+        /* never the other way: a point L gives the foot stays on it */
+        assert_false((rb == (uint32_t)foot) && (rr != (uint32_t)foot));
+    }
+    print_message("foot skin near the ankle: L picks the shank for %d of 96 points, ridden the foot for %d of them\n",
+                  best_shank, beside_foot);
+    assert_true(best_shank >= 4);   /* the ambiguity exists */
+    /* those beyond the shank's end move (the rest lie beside both bones, at the
+     * ankle itself, and stay ambiguous) */
+    assert_true(3 * beside_foot >= best_shank);
+    for (k = 0U; k < m->n_segments; k++) {
+        sk_vec3_t z = skin_world(m, &f, k, 0.5f, 1.0f, m->seg[k].radius_m);
+        assert_int_equal(sk_segment_ridden(m, &f, z, &lr), sk_segment_best(m, &f, z, &lb));
+    }
+    rr = sk_segment_ridden(m, &f, sk_vec3(NAN, 0.0f, 0.0f), &lr);
+    assert_true(lr == 0.0f);
+    (void)rr;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_peak_at_radius),
         cmocka_unit_test(test_bad_input_is_zero),
         cmocka_unit_test(test_best_finds_segment),
+        cmocka_unit_test(test_ridden_beside_not_beyond),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

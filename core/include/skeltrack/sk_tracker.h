@@ -138,6 +138,13 @@ typedef struct {
     uint8_t alt_seg[SK_ALT_SEGS];
     sk_vec3_t alt_mean[SK_ALT_SEGS];
     float alt_spread[SK_ALT_SEGS];
+    /* rigidity: the distance to one partner marker on the own segment (slot
+     * 0) and on each alternative (1 + k): partner id (-1 none), running mean
+     * and spread of that distance, frames behind them */
+    int16_t rig_partner[1U + SK_ALT_SEGS];
+    uint16_t rig_n[1U + SK_ALT_SEGS];
+    float rig_mean[1U + SK_ALT_SEGS];
+    float rig_spread[1U + SK_ALT_SEGS];
 } sk_marker_t;
 
 typedef struct {
@@ -312,5 +319,12 @@ float sk_segment_likelihood(const sk_model_t *m, const sk_frames_t *f, uint32_t 
 
 /* The most likely segment of z and its likelihood. */
 uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out);
+
+/* The segment a marker at z is taken to ride (a start's markers, new
+ * markers): the most likely one, where lying beyond a bone's end, along the
+ * bone, counts against it as a Gaussian of the same width as L's; a point
+ * between two segments' bones (an ankle, an elbow) goes to the one it lies
+ * beside rather than beyond. Its likelihood L in *lik_out. */
+uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out);
 
 #endif /* SKELTRACK_SK_TRACKER_H */
