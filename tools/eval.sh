@@ -31,14 +31,20 @@ echo
 echo "| case | recording | init | labeling acc. | labeled | swaps | mean joint err (m) | mean hoof err (m) | lost | lambda_50 mean (m^2) | mean joint accel (m/s^2) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
 row_synth human_mixed_5min human mixed 300 4001 tpose
-row_synth human_mixed_5min_hold human mixed 300 4001 tpose --init-hold
+row_synth human_mixed_5min_free human mixed 300 4001 tpose --no-init-hold
+for s in 4101 4102 4103 4104 4105; do
+    row_synth human_mixed_5min_$s human mixed 300 $s tpose
+done
 row_synth human_walk human walk 60 4002 tpose
-row_synth human_walk_hold human walk 60 4002 tpose --init-hold
+row_synth human_walk_free human walk 60 4002 tpose --no-init-hold
 row_synth human_walk_oracle human walk 60 4002 oracle
 row_synth sheep_mixed sheep mixed 60 4003 oracle
 row_synth sheep_walk sheep walk 60 4004 oracle
 row_synth sheep_trot sheep trot 60 4005 oracle
 row_synth sheep_graze sheep graze 60 4006 oracle
+echo
+# the human joint-error target over every standing-start evaluation row
+echo "Human standing start (default), mean joint error over the seven evaluation recordings (4001, 4101-4105 mixed 5 min, 4002 walk): $(for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do num "$E/$n.txt" joint_error_mean_m; done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}')."
 echo
 echo "### The update step against --no-update (same recordings)"
 echo
