@@ -306,7 +306,7 @@ static void tp_search(sk_tracker_t *t, const tp_cloud_t *c, float h0, bool fixed
         if (use) {
             for (ia = 0U; ia < n_arm; ia++) {
                 float sc = try_hypothesis(t, c, b, yaw, ia, h0, 0.0f);
-                if (n_rec < TP_COARSE_MAX) {
+                if ((yaw_free == NULL) && (n_rec < TP_COARSE_MAX)) {
                     rec_yaw[n_rec] = yaw;
                     rec_arm[n_rec] = (uint8_t)ia;
                     rec_score[n_rec] = sc;

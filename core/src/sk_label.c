@@ -410,12 +410,11 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
     return best;
 }
 
-/* A candidate that rode its segment long enough becomes a marker: a lost
- * one it stands in for, or a new one (capacity permitting), labeled with
- * observation j of this frame. */
-static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j)
+/* A candidate that rode its segment long enough becomes a marker: the lost
+ * one it stands in for (old, from lost_marker_near, when >= 0), or a new one
+ * (capacity permitting), labeled with observation j of this frame. */
+static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
 {
-    int32_t old = lost_marker_near(t, t->obs[j]);
     uint32_t id;
     sk_marker_t *mk;
     if (old >= 0) {
@@ -495,7 +494,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                                      (c->local_spread < (0.01f * 0.01f));
                         bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
                         if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
-                            promote(t, c, j);
+                            promote(t, c, j, lost);
                         }
                     }
                 }

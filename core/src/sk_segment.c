@@ -52,27 +52,9 @@ static float bone_overshoot(const sk_model_t *m, const sk_frames_t *f, uint32_t 
     return o;
 }
 
-uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
-{
-    uint32_t best = 0U;
-    float bl = -1.0f;
-    if ((m != NULL) && (f != NULL)) {
-        uint32_t s;
-        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
-            float l = sk_segment_likelihood(m, f, s, z);
-            if (l > bl) {
-                bl = l;
-                best = s;
-            }
-        }
-    }
-    if (lik_out != NULL) {
-        *lik_out = (bl > 0.0f) ? bl : 0.0f;
-    }
-    return best;
-}
-
-uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
+/* The segment of z with the highest score, L alone or L with the overshoot
+ * term (ties: lowest index); *lik_out gets L of that segment. */
+static uint32_t segment_pick(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, bool overshoot, float *lik_out)
 {
     uint32_t best = 0U;
     float bl = -1.0f;
@@ -81,9 +63,12 @@ uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t 
         float bscore = -1.0f;
         for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
             float l = sk_segment_likelihood(m, f, s, z);
-            float sigma = (0.5f * m->seg[s].radius_m) + 0.01f;
-            float o = bone_overshoot(m, f, s, z) / sigma; /* sigma >= 0.01 */
-            float score = l * expf(-0.5f * o * o);
+            float score = l;
+            if (overshoot) {
+                float sigma = (0.5f * m->seg[s].radius_m) + 0.01f;
+                float o = bone_overshoot(m, f, s, z) / sigma; /* sigma >= 0.01 */
+                score = l * expf(-0.5f * o * o);
+            }
             if (score > bscore) {
                 bscore = score;
                 bl = l;
@@ -95,4 +80,14 @@ uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t 
         *lik_out = (bl > 0.0f) ? bl : 0.0f;
     }
     return best;
+}
+
+uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
+{
+    return segment_pick(m, f, z, false, lik_out);
+}
+
+uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
+{
+    return segment_pick(m, f, z, true, lik_out);
 }

@@ -387,7 +387,7 @@ static int run_rigid(bool partner_on_upper, sk_marker_t **out)
     int32_t fa = sk_model_find_segment(m, "l_forearm");
     sk_vec3_t loc_test = sk_vec3(0.045f, 0.0f, -0.27f);   /* upper arm, near the elbow */
     sk_vec3_t loc_ua = sk_vec3(-0.045f, 0.0f, -0.10f);    /* upper-arm partner */
-    sk_vec3_t loc_fa = sk_vec3(0.035f, 0.0f, -0.15f);     /* forearm partner */
+    sk_vec3_t loc_fa = sk_vec3(0.035f, 0.0f, -0.15f);     /* forearm partner (marker 0 on the forearm) */
     sk_frames_t truth;
     sk_pose_t rest, pose;
     int i, moves = 0;
@@ -424,7 +424,6 @@ static int run_rigid(bool partner_on_upper, sk_marker_t **out)
             moves++;
         }
     }
-    (void)loc_fa;
     *out = &T.marker[2];
     return moves;
 }
