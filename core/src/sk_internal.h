@@ -11,6 +11,8 @@
 #define SK_OBS_VALID 0U
 #define SK_OBS_INVALID 1U
 #define SK_OBS_DUPLICATE 2U
+/* sk_marker_t.seen_last: seen in the last two frames, its velocity known */
+#define SK_SEEN_VEL 2U
 
 /* sk_kalman.c: the offset filters of one marker (paper VI). */
 void sk_kalman_marker_start(sk_marker_t *mk, sk_vec3_t local_m, float init_var);
@@ -18,8 +20,9 @@ void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t lo
 /* Association statistics and the change of segment; returns true when the
  * marker moved to another segment. */
 bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, sk_vec3_t z, float dt_s);
-/* The other segments a marker on segment seg is compared with. */
-void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m);
+/* The other segments a marker is compared with: its segment's parent and
+ * children, then the most likely other segments at z (pose f). */
+void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z);
 
 /* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
 /* Stage 1; returns the common shift of the cloud it applied (zero mostly). */

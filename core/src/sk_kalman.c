@@ -49,7 +49,24 @@ void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t lo
     mk->var_fast = (1.0f - k2) * pf;
 }
 
-void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m)
+/* a segment this likely at the marker (and not a neighbour) is a
+ * candidate too [skeltrack]: with the arms hanging, a forearm marker beside
+ * the hip can start on the pelvis, which is no kinematic neighbour of the
+ * forearm, and could never move to it. Limb segments only, or any segment
+ * for a limb marker. */
+#define SK_ALT_LIK_MIN 0.05f
+
+static bool alt_listed(const sk_marker_t *mk, uint32_t n, uint32_t s)
+{
+    bool listed = (s == (uint32_t)mk->segment);
+    uint32_t k;
+    for (k = 0U; (k < n) && (k < SK_ALT_SEGS); k++) {
+        listed = listed || ((uint32_t)mk->alt_seg[k] == s);
+    }
+    return listed;
+}
+
+void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z)
 {
     uint32_t n = 0U;
     uint32_t s;
@@ -63,6 +80,28 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m)
             mk->alt_seg[n] = (uint8_t)s;
             n++;
         }
+    }
+    /* then the most likely other segments at z, best first (ties: lowest index) */
+    while (n < SK_ALT_SEGS) {
+        float bl = SK_ALT_LIK_MIN;
+        int32_t bs = -1;
+        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+            /* trunk, neck and head move nearly as one: two of them that are
+             * not neighbours are no useful pair to tell apart by spread */
+            bool same_body = (m->seg[s].limb_level == 0U) && (m->seg[mk->segment].limb_level == 0U);
+            if (!same_body && !alt_listed(mk, n, s)) {
+                float l = sk_segment_likelihood(m, f, s, z);
+                if (l > bl) {
+                    bl = l;
+                    bs = (int32_t)s;
+                }
+            }
+        }
+        if (bs < 0) {
+            break;
+        }
+        mk->alt_seg[n] = (uint8_t)bs;
+        n++;
     }
     mk->n_alt = (uint8_t)n;
     for (s = 0U; s < SK_ALT_SEGS; s++) {
@@ -185,7 +224,7 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t,
         sk_vec3_t nm = mk->alt_mean[bk];
         mk->segment = ns;
         sk_kalman_marker_start(mk, nm, p->kf_init_var);
-        sk_kalman_marker_alts(mk, &t->model);
+        sk_kalman_marker_alts(mk, &t->model, f, z);
         mk->seen_frames = 0U;
         moved = true;
     }

@@ -438,7 +438,7 @@ static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
     if (old < 0) {
         mk->seen_frames = 0U;
         sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
-        sk_kalman_marker_alts(mk, &t->model);
+        sk_kalman_marker_alts(mk, &t->model, &t->frames, t->obs[j]);
     }
     t->obs_label[j] = (int16_t)id;
     t->marker_obs[id] = (int16_t)j;

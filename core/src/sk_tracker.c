@@ -226,7 +226,7 @@ static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
                 mk->pos_m = t->obs[j];
                 sk_kalman_marker_start(mk, sk_mat3_tmulv(t->frames.rmat[s], sk_vec3_sub(t->obs[j], t->frames.pos_m[s])),
                                        t->params.kf_init_var);
-                sk_kalman_marker_alts(mk, &t->model);
+                sk_kalman_marker_alts(mk, &t->model, &t->frames, t->obs[j]);
                 t->obs_label[j] = (int16_t)id;
                 t->n_markers++;
             } else {
@@ -325,12 +325,20 @@ static void update_markers(sk_tracker_t *t)
             if ((mk->seen_last != 0U) && (t->dt_s > 0.0f)) {
                 /* a jump of the whole cloud is not the marker's velocity */
                 sk_vec3_t v = sk_vec3_scale(sk_vec3_sub(z, sk_vec3_add(mk->pos_m, t->frame_shift)), 1.0f / t->dt_s);
-                mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 0.3f), sk_vec3_scale(v, 0.7f));
+                if (mk->seen_last >= SK_SEEN_VEL) {
+                    mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 0.3f), sk_vec3_scale(v, 0.7f));
+                } else {
+                    /* the first difference after a gap: the zero velocity
+                     * before it is no estimate to blend with (a hand
+                     * swinging 5 cm a frame would be predicted 1.5 cm short,
+                     * near enough to its neighbour to take its point) */
+                    mk->vel_mps = v;
+                }
             } else {
                 mk->vel_mps = sk_vec3(0.0f, 0.0f, 0.0f);
             }
             mk->pos_m = z;
-            mk->seen_last = 1U;
+            mk->seen_last = (mk->seen_last != 0U) ? SK_SEEN_VEL : 1U;
             mk->unseen_frames = 0U;
             if (mk->seen_frames < 0x7FFFFFFFU) {
                 mk->seen_frames++;

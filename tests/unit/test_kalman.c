@@ -312,9 +312,9 @@ static int run_assoc(bool on_upper, sk_marker_t *mk, sk_vec3_t *true_local, floa
         mk->active = 1U;
         mk->segment = (uint8_t)fa;
         sk_kalman_marker_start(mk, sk_mat3_tmulv(T.frames.rmat[fa], sk_vec3_sub(z, T.frames.pos_m[fa])), p.kf_init_var);
-        sk_kalman_marker_alts(mk, m);
+        sk_kalman_marker_alts(mk, m, &T.frames, z);
     }
-    assert_int_equal(mk->n_alt, 2);
+    assert_true(mk->n_alt >= 2);
     assert_int_equal(mk->alt_seg[0], (uint8_t)ua); /* the parent first */
     assert_int_equal(mk->alt_seg[1], (uint8_t)sk_model_find_segment(m, "l_hand"));
     *moved_at_s = -1.0f;
@@ -404,7 +404,7 @@ static int run_rigid(bool partner_on_upper, sk_marker_t **out)
         mk->active = 1U;
         mk->segment = (uint8_t)seg;
         sk_kalman_marker_start(mk, sk_vec3(0.0f, 0.0f, 0.0f), p.kf_init_var);
-        sk_kalman_marker_alts(mk, m);
+        sk_kalman_marker_alts(mk, m, &T.frames, sk_frames_point(&T.frames, seg, sk_vec3(0.0f, 0.0f, 0.0f)));
         T.marker_obs[k] = (int16_t)k;
     }
     T.n_valid = 3U;
@@ -442,6 +442,62 @@ static void test_assoc_rigid_by_distance(void **state)
     assert_int_equal(mk->segment, (uint8_t)sk_model_find_segment(m, "l_forearm"));
 }
 
+/*
+ * Spatial alternatives (algorithms.md 6.2): with the arms hanging, a forearm
+ * marker beside the hip can start on the pelvis, which is no kinematic
+ * neighbour of the forearm. The most likely other segments at the marker are
+ * alternatives too, so when the arm swings the marker moves to the forearm;
+ * and a trunk marker gets no non-neighbouring trunk segment as alternative.
+ */
+static void test_assoc_spatial_alternative(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    sk_params_t p;
+    sk_marker_t *mk = &T.marker[0];
+    int32_t pel = sk_model_find_segment(m, "pelvis");
+    int32_t ua = sk_model_find_segment(m, "l_upperarm");
+    int32_t fa = sk_model_find_segment(m, "l_forearm");
+    int32_t th = sk_model_find_segment(m, "thorax");
+    sk_vec3_t loc = sk_vec3(0.0f, -0.035f, -0.08f); /* forearm skin, near the elbow, facing the body */
+    sk_pose_t pose;
+    sk_vec3_t z;
+    uint32_t k;
+    bool listed = false;
+    int i, moves = 0;
+    (void)state;
+    sk_params_default(&p);
+    assert_int_equal(sk_tracker_init(&T, &p, m), SK_OK);
+    sk_pose_rest(m, &pose);
+    sk_fk(m, &pose, &T.frames);
+    z = sk_frames_point(&T.frames, (uint32_t)fa, loc);
+    memset(mk, 0, sizeof *mk);
+    mk->active = 1U;
+    mk->segment = (uint8_t)pel;
+    sk_kalman_marker_start(mk, sk_mat3_tmulv(T.frames.rmat[pel], sk_vec3_sub(z, T.frames.pos_m[pel])), p.kf_init_var);
+    sk_kalman_marker_alts(mk, m, &T.frames, z);
+    for (k = 0U; k < mk->n_alt; k++) {
+        listed = listed || (mk->alt_seg[k] == (uint8_t)fa);
+        /* the thorax is trunk and no neighbour of the pelvis: never listed */
+        assert_true(mk->alt_seg[k] != (uint8_t)th);
+    }
+    assert_true(listed);
+    T.n_markers = 1U;
+    for (i = 1; i < 1000; i++) {
+        float t = (float)i * DT;
+        pose.q[ua] = sk_quat_from_rotvec(sk_vec3(0.0f, 0.4f * sinf(2.0f * t), 0.0f));
+        pose.q[fa] = sk_quat_from_rotvec(sk_vec3(0.0f, -0.3f + 0.3f * cosf(3.14159265f * t), 0.0f));
+        sk_fk(m, &pose, &T.frames);
+        z = sk_frames_point(&T.frames, (uint32_t)fa, loc);
+        mk->seen_frames++;
+        if (sk_kalman_marker_assoc(mk, 0U, &T, z, DT)) {
+            moves++;
+        }
+    }
+    print_message("pelvis marker on the forearm: %d move(s), now on %s\n", moves, m->seg[mk->segment].name);
+    assert_int_equal(mk->segment, (uint8_t)fa);
+    assert_true(dist(mk->off_m, loc) < 0.002f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -454,6 +510,7 @@ int main(void)
         cmocka_unit_test(test_assoc_moves_to_riding_segment),
         cmocka_unit_test(test_assoc_stays_on_own_segment),
         cmocka_unit_test(test_assoc_rigid_by_distance),
+        cmocka_unit_test(test_assoc_spatial_alternative),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -656,6 +656,46 @@ static void test_occlusion(void **state)
     assert_int_equal(R.n_markers, sc.n);
 }
 
+/* After a gap a marker's velocity starts from its first difference, not from
+ * 0.7 of it (blended with the zero it had while away): a hand swinging 5 cm a
+ * frame would otherwise be predicted 1.5 cm short, near its neighbour. */
+static void test_velocity_after_gap(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    uint32_t i, k, j;
+    int32_t fa = sk_model_find_segment(sk_model_human(), "l_forearm");
+    uint32_t hid = MAXMK;
+    sk_vec3_t z1 = sk_vec3(0.0f, 0.0f, 0.0f), z2 = z1, v, want;
+    (void)state;
+    scene_make(&sc, sk_model_human(), 3);
+    for (k = 0; k < sc.n; k++)
+        if ((int32_t)sc.seg[k] == fa) hid = k;
+    assert_true(hid < sc.n);
+    default_params(&p);
+    start(&sc, &p);
+    for (i = 1; i < 20; i++) step_clean(&sc, i);
+    for (k = 0; k < 10; k++, i++) {
+        frame_at(&sc, i, (uint64_t)1 << hid, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+    }
+    for (k = 0; k < 2; k++, i++) {
+        step_clean(&sc, i);
+        for (j = 0; j < FB.n; j++) {
+            if (FB.who[j] == (int32_t)hid) {
+                sk_vec3_t z = sk_vec3(FB.xyz[3 * j], FB.xyz[3 * j + 1], FB.xyz[3 * j + 2]);
+                if (k == 0) z1 = z; else z2 = z;
+            }
+        }
+    }
+    v = T.marker[id_of[hid]].vel_mps;
+    want = sk_vec3_scale(sk_vec3_sub(z2, z1), 1.0e6f / (float)DT_US);
+    print_message("velocity after the gap %.4f m/s, first difference %.4f m/s\n", (double)sk_vec3_norm(v),
+                  (double)sk_vec3_norm(want));
+    assert_true(sk_vec3_norm(want) > 0.1f);
+    assert_true(sk_vec3_dist(v, want) < 0.01f * sk_vec3_norm(want));
+}
+
 static void test_new_marker(void **state)
 {
     scene_t sc;
@@ -781,6 +821,7 @@ int main(void)
         cmocka_unit_test(test_lost_track),
         cmocka_unit_test(test_ghosts),
         cmocka_unit_test(test_occlusion),
+        cmocka_unit_test(test_velocity_after_gap),
         cmocka_unit_test(test_new_marker),
         cmocka_unit_test(test_determinism),
     };

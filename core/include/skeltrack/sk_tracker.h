@@ -115,14 +115,14 @@ typedef struct {
     bool init_hold;          /* standing start: search again held to the template (feet flat,
                                 wrists straight, joints near the template) and keep that fit
                                 when its RMS is within 4 mm of the free one; for subjects known
-                                to stand as the template does (docs/algorithms.md); default off */
+                                to stand as the template does (docs/algorithms.md 8.1); default on */
     sk_solve_params_t solve;
 } sk_params_t;
 
 typedef struct {
     uint8_t active;
     uint8_t segment;           /* zeta_t(m) */
-    uint8_t seen_last;         /* labeled in the previous frame */
+    uint8_t seen_last;         /* labeled in the previous frame: 1, and its velocity known: SK_SEEN_VEL */
     uint8_t n_alt;
     uint8_t move_to;           /* the neighbour its point sat on after the last solves ... */
     uint8_t move_run;          /* ... in this many frames in a row (sk_label_move_check) */
