@@ -35,6 +35,7 @@
 #define TP_PRIOR_W 0.01f       /* held fits: prior on every joint, m^2/rad^2 */
 #define TP_REST_END_W 1.0f     /* held fits: weight pulling hands and feet to rest */
 #define TP_HELD_SLACK_M 0.004f
+#define TP_FLOOR_GAP_M 0.05f  /* a lowest point this far under all others is no foot */
 #define TP_COARSE_MAX 33U      /* coarse hypotheses: 11 headings x 3 arm poses */
 #define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */ /* the held fit wins within this much RMS of the free one */
 
@@ -67,6 +68,29 @@ typedef struct {
     uint32_t n;
 } tp_cloud_t;
 
+/* The floor from the lowest point [skeltrack], unless that point lies more
+ * than TP_FLOOR_GAP_M below every other: a lone point under the feet is a
+ * ghost (a reflection in the floor), and the height would be that much too
+ * large. Twice at most. */
+static float robust_floor(const sk_tracker_t *t, float lowest)
+{
+    float f = lowest;
+    uint32_t r;
+    for (r = 0U; r < 2U; r++) {
+        float next = 1.0e9f;
+        uint32_t j;
+        for (j = 0U; j < t->n_valid; j++) {
+            if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs[j].z > f) && (t->obs[j].z < next)) {
+                next = t->obs[j].z;
+            }
+        }
+        if ((next < 1.0e8f) && ((next - f) > TP_FLOOR_GAP_M)) {
+            f = next;
+        }
+    }
+    return f;
+}
+
 static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
 {
     float cov[9] = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
@@ -93,6 +117,7 @@ static void cloud_stats(const sk_tracker_t *t, tp_cloud_t *c)
         c->cx /= (float)c->n;
         c->cy /= (float)c->n;
     }
+    c->floor_z = robust_floor(t, c->floor_z);
     for (j = 0U; j < t->n_valid; j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
             float dx = t->obs[j].x - c->cx;

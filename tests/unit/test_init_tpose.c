@@ -213,6 +213,39 @@ static void test_given_height(void **state)
     assert_float_equal(T.model.height_m, 1.62f, 1e-4f); /* float scaling only */
 }
 
+/* a ghost 12 cm under the lowest foot marker (a reflection in the floor)
+ * must not set the floor: taken as the floor it makes the subject 7 % taller
+ * (measured: 1.840 against 1.715 m). The ghost still pulls the fit as a
+ * point (3 %: 1.766 m), so the bound is 5 %. */
+static void test_floor_ghost(void **state)
+{
+    sk_model_t scaled;
+    sk_vec3_t jt[SK_MAX_JOINTS];
+    sk_frame_t fr;
+    float h_clean, h_ghost;
+    uint32_t n, j, lo = 0;
+    (void)state;
+    n = make_cloud(&scaled, 1.7f, A_POSE, 0.4f, 0.3f, 0.2f, 0.001f, jt);
+    fr.n_obs = n;
+    fr.xyz = XYZ;
+    fr.t_us = 0;
+    tpose_tracker();
+    assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
+    h_clean = T.model.height_m;
+    for (j = 1; j < n; j++) {
+        if (XYZ[3 * j + 2] < XYZ[3 * lo + 2]) lo = j;
+    }
+    XYZ[3 * n] = XYZ[3 * lo];
+    XYZ[3 * n + 1] = XYZ[3 * lo + 1];
+    XYZ[3 * n + 2] = XYZ[3 * lo + 2] - 0.12f;
+    fr.n_obs = n + 1U;
+    tpose_tracker();
+    assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
+    h_ghost = T.model.height_m;
+    print_message("height clean %.3f m, with a ghost under the floor %.3f m\n", (double)h_clean, (double)h_ghost);
+    assert_true(fabsf(h_ghost - h_clean) < 0.05f * h_clean);
+}
+
 static void test_declines(void **state)
 {
     sk_frame_t fr;
@@ -289,6 +322,7 @@ int main(void)
         cmocka_unit_test(test_standing_starts_t_a),
         cmocka_unit_test(test_standing_starts_arms_down),
         cmocka_unit_test(test_given_height),
+        cmocka_unit_test(test_floor_ghost),
         cmocka_unit_test(test_declines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
