@@ -35,7 +35,7 @@
 #define TP_PRIOR_W 0.01f       /* held fits: prior on every joint, m^2/rad^2 */
 #define TP_REST_END_W 1.0f     /* held fits: weight pulling hands and feet to rest */
 #define TP_HELD_SLACK_M 0.004f
-#define TP_FLOOR_GAP_M 0.05f  /* a lowest point this far under all others is no foot */
+#define TP_FLOOR_GAP_M 0.09f  /* a lowest point this far under all others is no foot (more than a foot is thick) */
 #define TP_COARSE_MAX 33U      /* coarse hypotheses: 11 headings x 3 arm poses */
 #define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */ /* the held fit wins within this much RMS of the free one */
 
