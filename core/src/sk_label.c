@@ -361,6 +361,40 @@ static bool lost_fits_partners(const sk_tracker_t *t, uint32_t m, sk_vec3_t z)
     return (n >= 1U) && (e < (tol * tol));
 }
 
+/* The two unlabeled active markers whose skeleton-predicted positions are
+ * nearest to z, nearer than *best2 on entry (squared, m^2): on segment seg
+ * only (seg >= 0; any segment and lost ones only, unseen_frames > 0, when
+ * seg < 0), marker skip left out. Returns the nearest (-1 none); *best2 and
+ * *second2 get their squared distances, *sec the second (-1 none); ties go to
+ * the lower id. */
+static int32_t nearest_two(const sk_tracker_t *t, sk_vec3_t z, int32_t seg, uint32_t skip, float *best2,
+                           float *second2, int32_t *sec)
+{
+    int32_t best = -1;
+    uint32_t m;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        bool on_seg = (seg >= 0) && ((uint32_t)seg == (uint32_t)mk->segment);
+        bool lost = (seg < 0) && (mk->unseen_frames > 0U);
+        bool wanted = on_seg || lost;
+        if ((m != skip) && wanted && (mk->active != 0U) && (t->marker_obs[m] < 0)) {
+            float d2 = sk_vec3_dist2(z, sk_frames_point(&t->frames, mk->segment, mk->off_m));
+            if (d2 < *best2) {
+                *second2 = *best2;
+                *sec = best;
+                *best2 = d2;
+                best = (int32_t)m;
+            } else if (d2 < *second2) {
+                *second2 = d2;
+                *sec = (int32_t)m;
+            } else {
+                /* further */
+            }
+        }
+    }
+    return best;
+}
+
 /* The unlabeled existing marker whose skeleton-predicted position is nearest
  * to z, within reacquire_m; -1 when there is none, -2 when a second lost
  * marker is about as near (ambiguous). A point that rides the body where a
@@ -369,29 +403,11 @@ static bool lost_fits_partners(const sk_tracker_t *t, uint32_t m, sk_vec3_t z)
  * apart by their distances to the markers seen on their segment. */
 static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
 {
-    int32_t best = -1;
     int32_t sec = -1;
     float r2 = t->params.reacquire_m * t->params.reacquire_m;
     float bd = r2;
     float second = r2;
-    uint32_t m;
-    for (m = 0U; m < t->n_markers; m++) {
-        const sk_marker_t *mk = &t->marker[m];
-        if ((mk->active != 0U) && (t->marker_obs[m] < 0) && (mk->unseen_frames > 0U)) {
-            float d2 = sk_vec3_dist2(z, sk_frames_point(&t->frames, mk->segment, mk->off_m));
-            if (d2 < bd) {
-                second = bd;
-                sec = best;
-                bd = d2;
-                best = (int32_t)m;
-            } else if (d2 < second) {
-                second = d2;
-                sec = (int32_t)m;
-            } else {
-                /* further */
-            }
-        }
-    }
+    int32_t best = nearest_two(t, z, -1, t->n_markers, &bd, &second, &sec);
     /* two lost markers about as near: do not guess which one it is */
     if ((best >= 0) && !(bd < (0.5f * second))) {
         uint32_t nb = 0U;
@@ -530,7 +546,6 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
 uint32_t sk_label_move_check(sk_tracker_t *t)
 {
     uint32_t a;
-    uint32_t b;
     uint32_t moved = 0U;
     float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M;
     for (a = 0U; a < t->n_markers; a++) {
@@ -543,21 +558,8 @@ uint32_t sk_label_move_check(sk_tracker_t *t)
             if (own > min2) {
                 float best = own;
                 float second = own;
-                for (b = 0U; b < t->n_markers; b++) {
-                    const sk_marker_t *mb = &t->marker[b];
-                    if ((b != a) && (mb->active != 0U) && (t->marker_obs[b] < 0) && (mb->segment == ma->segment)) {
-                        float d2 = sk_vec3_dist2(sk_frames_point(&t->frames, mb->segment, mb->off_m), z);
-                        if (d2 < best) {
-                            second = best;
-                            best = d2;
-                            bb = (int32_t)b;
-                        } else if (d2 < second) {
-                            second = d2;
-                        } else {
-                            /* further */
-                        }
-                    }
-                }
+                int32_t sec = -1;
+                bb = nearest_two(t, z, (int32_t)ma->segment, a, &best, &second, &sec);
                 /* clearly that marker, and no other unlabeled one about as near */
                 if (!((best < (SK_MOVE_RATIO * own)) && (best < (SK_MOVE_RATIO * second)))) {
                     bb = -1;
