@@ -23,6 +23,9 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t,
 /* The other segments a marker is compared with: its segment's parent and
  * children, then the most likely other segments at z (pose f). */
 void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z);
+/* t->seg_first / seg_second of segment seg (seg >= SK_MAX_SEGMENTS: of every
+ * segment) from this frame's labels. */
+void sk_kalman_seg_partners(sk_tracker_t *t, uint32_t seg);
 
 /* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
 /* Stage 1; returns the common shift of the cloud it applied (zero mostly). */

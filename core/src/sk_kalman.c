@@ -115,6 +115,34 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames
     }
 }
 
+void sk_kalman_seg_partners(sk_tracker_t *t, uint32_t seg)
+{
+    uint32_t s0 = 0U;
+    uint32_t s1 = SK_MAX_SEGMENTS;
+    uint32_t s;
+    uint32_t j;
+    if (seg < SK_MAX_SEGMENTS) {
+        s0 = seg;
+        s1 = seg + 1U;
+    }
+    for (s = s0; s < s1; s++) {
+        t->seg_first[s] = -1;
+        t->seg_second[s] = -1;
+    }
+    for (j = 0U; j < t->n_markers; j++) {
+        uint32_t sj = t->marker[j].segment;
+        if ((t->marker[j].active != 0U) && (t->marker_obs[j] >= 0) && (sj >= s0) && (sj < s1)) {
+            if (t->seg_first[sj] < 0) {
+                t->seg_first[sj] = (int16_t)j;
+            } else if (t->seg_second[sj] < 0) {
+                t->seg_second[sj] = (int16_t)j;
+            } else {
+                /* a third: not needed */
+            }
+        }
+    }
+}
+
 /* a marker whose distance to its own segment's partner spreads this much
  * (RMS, m) and seg_switch_ratio times more than to an alternative's partner
  * rides that alternative */
@@ -137,11 +165,21 @@ static void rigid_slot(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, uint
         pj = -1;
     }
     if (pj < 0) {
-        uint32_t j;
         mk->rig_n[k] = 0U;
-        for (j = 0U; (j < t->n_markers) && (pj < 0); j++) {
-            if ((j != id) && (t->marker[j].active != 0U) && (t->marker[j].segment == seg) && (t->marker_obs[j] >= 0)) {
-                pj = (int16_t)j;
+        if (t->seg_lab_valid && (seg < SK_MAX_SEGMENTS)) {
+            /* the lowest id labeled on seg other than this one */
+            if ((int32_t)t->seg_first[seg] != (int32_t)id) {
+                pj = t->seg_first[seg];
+            } else {
+                pj = t->seg_second[seg];
+            }
+        } else {
+            uint32_t j;
+            for (j = 0U; (j < t->n_markers) && (pj < 0); j++) {
+                if ((j != id) && (t->marker[j].active != 0U) && (t->marker[j].segment == seg) &&
+                    (t->marker_obs[j] >= 0)) {
+                    pj = (int16_t)j;
+                }
             }
         }
         mk->rig_partner[k] = pj;

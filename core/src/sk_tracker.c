@@ -317,6 +317,9 @@ static uint32_t drop_outliers(sk_tracker_t *t)
 static void update_markers(sk_tracker_t *t)
 {
     uint32_t m;
+    /* the rigidity partners' search, once per frame instead of per slot */
+    sk_kalman_seg_partners(t, SK_MAX_SEGMENTS);
+    t->seg_lab_valid = true;
     for (m = 0U; m < t->n_markers; m++) {
         sk_marker_t *mk = &t->marker[m];
         int16_t o = t->marker_obs[m];
@@ -353,8 +356,13 @@ static void update_markers(sk_tracker_t *t)
                 } else {
                     sk_kalman_marker_update(mk, &t->params, y, t->dt_s);
                 }
-                if (sk_kalman_marker_assoc(mk, m, t, z, t->dt_s)) {
-                    t->count.segment_changes++;
+                {
+                    uint32_t was = mk->segment;
+                    if (sk_kalman_marker_assoc(mk, m, t, z, t->dt_s)) {
+                        t->count.segment_changes++;
+                        sk_kalman_seg_partners(t, was);
+                        sk_kalman_seg_partners(t, mk->segment);
+                    }
                 }
             }
         } else {
@@ -364,6 +372,7 @@ static void update_markers(sk_tracker_t *t)
             }
         }
     }
+    t->seg_lab_valid = false;
 }
 
 static float frame_cost(const sk_tracker_t *t, const sk_solve_info_t *info)
