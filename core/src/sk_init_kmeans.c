@@ -732,22 +732,23 @@ static km_seg_t seg_make(sk_vec3_t a, sk_vec3_t b, float r)
     return g;
 }
 
-/* |distance of p from the bone - radius| */
-static float seg_err(const km_seg_t *g, sk_vec3_t p)
+/* p minus its nearest point on the bone (the projection clamped to it) */
+static sk_vec3_t bone_off(const km_seg_t *g, sk_vec3_t p)
 {
     float px = p.x - g->a.x;
     float py = p.y - g->a.y;
     float pz = p.z - g->a.z;
     float tt = (((px * g->ab.x) + (py * g->ab.y)) + (pz * g->ab.z)) * g->inv_len2;
-    float dx;
-    float dy;
-    float dz;
     tt = (tt > 0.0f) ? tt : 0.0f;
     tt = (tt < 1.0f) ? tt : 1.0f;
-    dx = px - (tt * g->ab.x);
-    dy = py - (tt * g->ab.y);
-    dz = pz - (tt * g->ab.z);
-    return fabsf(sqrtf(((dx * dx) + (dy * dy)) + (dz * dz)) - g->r);
+    return sk_vec3(px - (tt * g->ab.x), py - (tt * g->ab.y), pz - (tt * g->ab.z));
+}
+
+/* |distance of p from the bone - radius| */
+static float seg_err(const km_seg_t *g, sk_vec3_t p)
+{
+    sk_vec3_t v = bone_off(g, p);
+    return fabsf(sqrtf(((v.x * v.x) + (v.y * v.y)) + (v.z * v.z)) - g->r);
 }
 
 /* The bones of all segments at a pose. */
@@ -774,23 +775,10 @@ static float skin_err(const sk_tracker_t *t, const km_bones_t *bn, uint32_t s, s
 {
     const km_seg_t *g = &bn->g[s];
     float r = g->r;
-    float px = z.x - g->a.x;
-    float py = z.y - g->a.y;
-    float pz = z.z - g->a.z;
-    float tt = (((px * g->ab.x) + (py * g->ab.y)) + (pz * g->ab.z)) * g->inv_len2;
-    float dx;
-    float dy;
-    float dz;
-    float d;
-    float e;
-    tt = (tt > 0.0f) ? tt : 0.0f;
-    tt = (tt < 1.0f) ? tt : 1.0f;
-    dx = px - (tt * g->ab.x);
-    dy = py - (tt * g->ab.y);
-    dz = pz - (tt * g->ab.z);
-    d = sqrtf(((dx * dx) + (dy * dy)) + (dz * dz));
-    e = fabsf(d - r);
-    if ((t->model.seg[s].role == (uint8_t)SK_ROLE_TRUNK) && (d > (0.5f * r)) && ((dz / d) < KM_BELLY_NZ)) {
+    sk_vec3_t v = bone_off(g, z);
+    float d = sqrtf(((v.x * v.x) + (v.y * v.y)) + (v.z * v.z));
+    float e = fabsf(d - r);
+    if ((t->model.seg[s].role == (uint8_t)SK_ROLE_TRUNK) && (d > (0.5f * r)) && ((v.z / d) < KM_BELLY_NZ)) {
         e += KM_BELLY_M;
     }
     *norm = e / ((0.5f * r) + 0.01f);
