@@ -528,6 +528,18 @@ static int floor_pose(const sk_model_t *m, sk_pose_t *pose)
     return 0;
 }
 
+/* The pose, root put on the floor, into the database; a pose whose forward
+ * kinematics fail is skipped (0). -1 and err: out of memory. */
+static int add_floored(pdbb_t *b, const sk_model_t *m, sk_pose_t *pose, char *err, size_t errlen)
+{
+    if (floor_pose(m, pose) != 0) return 0;
+    if (pdbb_add(b, m, pose) < 0) {
+        sim_err(err, errlen, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
 /* Local rotation of segment s from a rotation vector, clamped into its limits. */
 static sk_quat_t limited(const sk_model_t *m, uint32_t s, sk_vec3_t rv)
 {
@@ -561,11 +573,7 @@ int pdbb_add_limits(pdbb_t *b, long n, uint64_t seed, char *err, size_t errlen)
             }
             pose.q[s] = limited(m, s, sk_vec3((float)v[0], (float)v[1], (float)v[2]));
         }
-        if (floor_pose(m, &pose) != 0) continue;
-        if (pdbb_add(b, m, &pose) < 0) {
-            sim_err(err, errlen, "out of memory");
-            return -1;
-        }
+        if (add_floored(b, m, &pose, err, errlen) < 0) return -1;
     }
     return 0;
 }
@@ -671,11 +679,7 @@ int pdbb_add_gait(pdbb_t *b, const char *kind, uint64_t seed, double seconds, do
             for (c = 0; c < 3; c++) rv[c] = rv[c] < lo[c] ? lo[c] : rv[c] > hi[c] ? hi[c] : rv[c];
             pose.q[s] = limited(m, s, sk_vec3((float)rv[0], (float)rv[1], (float)rv[2]));
         }
-        if (floor_pose(m, &pose) != 0) continue;
-        if (pdbb_add(b, m, &pose) < 0) {
-            sim_err(err, errlen, "out of memory");
-            return -1;
-        }
+        if (add_floored(b, m, &pose, err, errlen) < 0) return -1;
     }
     return 0;
 }
