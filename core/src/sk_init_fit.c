@@ -64,7 +64,7 @@ static float fit_score(sk_tracker_t *t, const sk_pose_t *pose, float len, bool l
             sk_vec3_t a;
             sk_vec3_t b;
             float lik;
-                        uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
             float e;
             sk_frames_bone(&t->model, &t->frames, s, &a, &b);
             e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
@@ -131,7 +131,7 @@ void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const
         for (j = 0U; (j < t->n_valid) && (n_tg < SK_MAX_TARGETS); j++) {
             if (t->obs_state[j] == SK_OBS_VALID) {
                 float lik;
-                            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
+                uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
                 if (lik >= c->lik_use) {
                     t->tg[n_tg].segment = s;
                     t->tg[n_tg].local_m = sk_init_skin_local(&t->model, &t->frames, s, t->obs[j]);
