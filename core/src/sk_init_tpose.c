@@ -34,10 +34,10 @@
 #define TP_FLOOR_W 0.1f        /* weight of the below-floor term in the score */
 #define TP_PRIOR_W 0.01f       /* held fits: prior on every joint, m^2/rad^2 */
 #define TP_REST_END_W 1.0f     /* held fits: weight pulling hands and feet to rest */
-#define TP_HELD_SLACK_M 0.004f
+#define TP_HELD_SLACK_M 0.004f /* the held fit wins within this much RMS of the free one */
 #define TP_FLOOR_GAP_M 0.09f  /* a lowest point this far under all others is no foot (more than a foot is thick) */
 #define TP_COARSE_MAX 33U      /* coarse hypotheses: 11 headings x 3 arm poses */
-#define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */ /* the held fit wins within this much RMS of the free one */
+#define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */
 
 /* ICP fit of t->model at *pose to the valid points; returns the score.
  * held: the fit is held to its starting pose (a weak prior on every joint,
@@ -75,8 +75,9 @@ typedef struct {
 static float robust_floor(const sk_tracker_t *t, float lowest)
 {
     float f = lowest;
+    bool moved = true;
     uint32_t r;
-    for (r = 0U; r < 2U; r++) {
+    for (r = 0U; (r < 2U) && moved; r++) {
         float next = 1.0e9f;
         uint32_t j;
         for (j = 0U; j < t->n_valid; j++) {
@@ -84,7 +85,8 @@ static float robust_floor(const sk_tracker_t *t, float lowest)
                 next = t->obs[j].z;
             }
         }
-        if ((next < 1.0e8f) && ((next - f) > TP_FLOOR_GAP_M)) {
+        moved = (next < 1.0e8f) && ((next - f) > TP_FLOOR_GAP_M);
+        if (moved) {
             f = next;
         }
     }

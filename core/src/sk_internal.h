@@ -18,7 +18,8 @@
 void sk_kalman_marker_start(sk_marker_t *mk, sk_vec3_t local_m, float init_var);
 void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t local_m, float dt_s);
 /* Association statistics and the change of segment; returns true when the
- * marker moved to another segment. */
+ * marker moved to another segment. t->seg_first / seg_second must be current
+ * (sk_kalman_seg_partners). */
 bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, sk_vec3_t z, float dt_s);
 /* The other segments a marker is compared with: its segment's parent and
  * children, then the most likely other segments at z (pose f). */

@@ -166,20 +166,13 @@ static void rigid_slot(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t, uint
     }
     if (pj < 0) {
         mk->rig_n[k] = 0U;
-        if (t->seg_lab_valid && (seg < SK_MAX_SEGMENTS)) {
-            /* the lowest id labeled on seg other than this one */
+        /* the lowest id labeled on seg other than this one
+         * (sk_kalman_seg_partners) */
+        if (seg < SK_MAX_SEGMENTS) {
             if ((int32_t)t->seg_first[seg] != (int32_t)id) {
                 pj = t->seg_first[seg];
             } else {
                 pj = t->seg_second[seg];
-            }
-        } else {
-            uint32_t j;
-            for (j = 0U; (j < t->n_markers) && (pj < 0); j++) {
-                if ((j != id) && (t->marker[j].active != 0U) && (t->marker[j].segment == seg) &&
-                    (t->marker_obs[j] >= 0)) {
-                    pj = (int16_t)j;
-                }
             }
         }
         mk->rig_partner[k] = pj;

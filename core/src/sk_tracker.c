@@ -317,9 +317,10 @@ static uint32_t drop_outliers(sk_tracker_t *t)
 static void update_markers(sk_tracker_t *t)
 {
     uint32_t m;
-    /* the rigidity partners' search, once per frame instead of per slot */
-    sk_kalman_seg_partners(t, SK_MAX_SEGMENTS);
-    t->seg_lab_valid = true;
+    if (t->params.update) {
+        /* the rigidity partners of the segment association, once per frame */
+        sk_kalman_seg_partners(t, SK_MAX_SEGMENTS);
+    }
     for (m = 0U; m < t->n_markers; m++) {
         sk_marker_t *mk = &t->marker[m];
         int16_t o = t->marker_obs[m];
@@ -372,7 +373,6 @@ static void update_markers(sk_tracker_t *t)
             }
         }
     }
-    t->seg_lab_valid = false;
 }
 
 static float frame_cost(const sk_tracker_t *t, const sk_solve_info_t *info)

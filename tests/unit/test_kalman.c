@@ -325,6 +325,7 @@ static int run_assoc(bool on_upper, sk_marker_t *mk, sk_vec3_t *true_local, floa
         sk_fk(m, &pose, &T.frames);
         z = sk_frames_point(&T.frames, (uint32_t)truth_seg, loc);
         mk->seen_frames++; /* what update_markers does before calling assoc */
+        sk_kalman_seg_partners(&T, SK_MAX_SEGMENTS); /* as update_markers does */
         if (sk_kalman_marker_assoc(mk, 0U, &T, z, DT)) {
             moves++;
             if (*moved_at_s < 0.0f) *moved_at_s = t;
@@ -420,6 +421,7 @@ static int run_rigid(bool partner_on_upper, sk_marker_t **out)
         z = sk_frames_point(&truth, (uint32_t)ua, loc_test);
         T.obs[2] = z;
         T.marker[2].seen_frames++;
+        sk_kalman_seg_partners(&T, SK_MAX_SEGMENTS); /* as update_markers does */
         if (sk_kalman_marker_assoc(&T.marker[2], 2U, &T, z, DT)) {
             moves++;
         }
@@ -489,6 +491,7 @@ static void test_assoc_spatial_alternative(void **state)
         sk_fk(m, &pose, &T.frames);
         z = sk_frames_point(&T.frames, (uint32_t)fa, loc);
         mk->seen_frames++;
+        sk_kalman_seg_partners(&T, SK_MAX_SEGMENTS); /* as update_markers does */
         if (sk_kalman_marker_assoc(mk, 0U, &T, z, DT)) {
             moves++;
         }

@@ -249,8 +249,8 @@ typedef struct {
     uint8_t obs_state[SK_MAX_OBS];
     int16_t marker_obs[SK_MAX_MARKERS]; /* observation labeled to each marker this frame, or -1 */
     int16_t seg_first[SK_MAX_SEGMENTS];  /* lowest id labeled on each segment this frame, or -1 ... */
-    int16_t seg_second[SK_MAX_SEGMENTS]; /* ... and the next (the update step's rigidity partners) */
-    bool seg_lab_valid;                  /* the two above are current (during the update step) */
+    int16_t seg_second[SK_MAX_SEGMENTS]; /* ... and the next (the update step's rigidity partners,
+                                            sk_kalman_seg_partners) */
     int16_t rows[SK_MAX_OBS];
     int16_t cols[SK_MAX_OBS];
     int16_t r2c[SK_MAX_OBS];
