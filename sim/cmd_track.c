@@ -17,7 +17,7 @@ static void usage(FILE *f)
             "                       --in REC.(c3d|trc) [--in-extra CLUTTER.trc] [--out LABELED.(c3d|trc)]\n"
             "                       [--bvh SKEL.bvh] [--joints JOINTS.csv] [--truth TRUTH.csv]\n"
             "                       [--report REPORT.json] [--frame-log FRAMES.csv] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
-            "                       [--height M] [--max-frames N] [--quiet]\n"
+            "                       [--height M] [--size-rounds N] [--max-frames N] [--quiet]\n"
             "The input's labels never reach the tracker: each frame is shuffled (--seed). When the\n"
             "labels are meaningful the result is scored against them; --truth adds joint errors.\n"
             "--frame-log writes one CSV row a frame: status, flags, point counts, f(C_t) and lambda_50.\n"
@@ -27,7 +27,10 @@ static void usage(FILE *f)
             "The standing start also fits the model held to its template (feet flat, wrists straight,\n"
             "heading of the free fit) and keeps that fit when it explains the points within 4 mm RMS\n"
             "of the free fit; --no-init-hold keeps the free fit alone (docs/algorithms.md 8.1;\n"
-            "--init-hold, the default, is still accepted).\n");
+            "--init-hold, the default, is still accepted).\n"
+            "After a start the model's size is refined from the first seconds of motion, in rounds of\n"
+            "at least 2 s (docs/algorithms.md 6.4); --size-rounds N sets how many (default 3; 0 = off;\n"
+            "none by default after --init oracle or with --height).\n");
 }
 
 static int parse_up(const char *s, int *axis, int *sign)
@@ -95,6 +98,15 @@ int cmd_track(int argc, char **argv)
             NEEDV;
             o.height_m = strtod(v, &end);
             if (*end || !(o.height_m > 0.05 && o.height_m < 5.0)) { cli_error("track: bad --height '%s'", v); return 2; }
+        }
+        else if (!strcmp(a, "--size-rounds")) {
+            long rv;
+            NEEDV;
+            if (sim_parse_long(v, 0, 100, &rv) != 0) {
+                cli_error("track: bad --size-rounds '%s' (0..100)", v);
+                return 2;
+            }
+            o.size_rounds = (int)rv;
         }
         else if (!strcmp(a, "--max-frames")) {
             NEEDV;

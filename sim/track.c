@@ -96,6 +96,7 @@ void track_opts_default(track_opts_t *o)
     o->init = "tpose";
     o->update = 1;
     o->init_hold = 1;
+    o->size_rounds = -1;
     o->seed = 1;
     o->up = -1;
     o->up_sign = 1;
@@ -263,6 +264,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_int(&j, "frame", s->init_frame);
     json_num(&j, "time_ms", s->init_ms);
     json_num(&j, "height_m", s->init_height_m);
+    json_num(&j, "final_height_m", s->final_height_m);
     json_obj_end(&j);
     json_obj_begin(&j, "labeling");
     json_bool(&j, "scored", s->labels_meaningful);
@@ -431,13 +433,18 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     prm.update = o->update != 0;
     prm.init_hold = o->init_hold != 0;
     prm.height_m = (float)o->height_m;
+    if (o->size_rounds >= 0) prm.size_rounds = (uint32_t)o->size_rounds;
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
     else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;
     else if (strcmp(o->init, "posedb") == 0) {
         prm.init_method = SK_INIT_POSEDB;
         if (o->posedb_window > 0) prm.init_window = (uint32_t)o->posedb_window;
     }
-    else if (strcmp(o->init, "oracle") == 0) prm.init_method = SK_INIT_EXTERNAL;
+    else if (strcmp(o->init, "oracle") == 0) {
+        prm.init_method = SK_INIT_EXTERNAL;
+        /* the truth's height is exact: nothing to refine unless asked */
+        if (o->size_rounds < 0) prm.size_rounds = 0U;
+    }
     else {
         snprintf(err, errlen, "unknown --init '%s' (tpose, kmeans, posedb or oracle)", o->init);
         goto done;
@@ -518,6 +525,9 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
             s->init_frame = f;
             s->init_ms = (t1 - t0) * 1e-3;
             s->init_height_m = (double)t->model.height_m;
+        }
+        if (t->initialized != 0U) {
+            s->final_height_m = (double)t->model.height_m;
         }
         counted = s->init_frame >= 0;
         {

@@ -27,6 +27,8 @@ typedef struct {
     int posedb_window;       /* --init posedb: frames its candidates are tracked over (0: default) */
     int update;              /* 1: Kalman update step on */
     int init_hold;           /* 1 (default): standing start also held to the template; 0: --no-init-hold */
+    int size_rounds;         /* --size-rounds N: rounds of size refinement after a start; -1: the default
+                                (3, none after an oracle start) */
     uint64_t seed;           /* shuffle seed */
     int up;                  /* -1 auto, else axis 0..2 */
     int up_sign;
@@ -41,6 +43,7 @@ typedef struct {
     long init_frame;         /* frame where tracking first started, -1 never */
     double init_ms;          /* time of the successful initialization step */
     double init_height_m;    /* the subject height the start scaled the model to */
+    double final_height_m;   /* the model's height at the last tracked frame (after size refinement) */
     long lost_events;
     long frames_with_pose;
     eval_label_t lab;

@@ -506,6 +506,79 @@ static sk_status_t solve_core(const sk_model_t *m, const sk_solve_params_t *p, c
     return st;
 }
 
+/* The size information of a solved pose [skeltrack]: the model's bones
+ * scaled by (1 + sigma) about the root, the targets' local points held.
+ * The origin of segment a then moves by sigma (pos_a - pos_root), so the
+ * Jacobian column of every target on a is that difference. The pose is
+ * marginalized out (Schur complement on the normal equations at the
+ * result): *info = h_ss - h_ps^T H^-1 h_ps, *grad = g_s - h_ps^T H^-1 g.
+ * -grad / info is the Gauss-Newton change of sigma this frame asks for.
+ * Returns false when the system is not positive definite. */
+bool sk_solve_scale_info(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg, uint32_t n_tg,
+                         const sk_pose_t *prior, const sk_pose_t *pose, const sk_vec3_t *u_local, sk_solve_work_t *w,
+                         float *info, float *grad)
+{
+    bool ok = false;
+    *info = 0.0f;
+    *grad = 0.0f;
+    if (check_input(m, p, tg, n_tg, prior, pose, w) == SK_OK) {
+        float hps[SK_MAX_DOF];
+        float hss = 0.0f;
+        float gs = 0.0f;
+        uint32_t n = 3U + (3U * m->n_segments);
+        uint32_t k;
+        uint32_t i;
+        const sk_frames_t *f = &w->frames;
+        (void)sk_fk(m, pose, &w->frames);
+        for (k = 0U; k < n_tg; k++) {
+            float e2 = sk_vec3_dist2(sk_frames_point(f, tg[k].segment, tg[k].local_m), tg[k].target_m);
+            (void)huber(e2, p->huber_m, &w->rw[k]);
+        }
+        build_normal(m, p, tg, n_tg, prior, pose, w, n);
+        (void)memset(hps, 0, sizeof hps);
+        for (k = 0U; k < n_tg; k++) {
+            uint32_t s = tg[k].segment;
+            float wk = tg[k].weight * w->rw[k];
+            sk_vec3_t pt = sk_frames_point(f, s, tg[k].local_m);
+            sk_vec3_t r = sk_vec3_sub(pt, tg[k].target_m);
+            sk_vec3_t js = sk_vec3_sub(f->pos_m[s], f->pos_m[0]);
+            if (u_local != NULL) {
+                js = sk_vec3_sub(js, sk_mat3_mulv(f->rmat[s], u_local[s]));
+            }
+            hss += wk * sk_vec3_norm2(js);
+            gs += wk * sk_vec3_dot(js, r);
+            add_vec(hps, 0U, js, wk);
+            for (i = 0U; i < SK_MAX_SEGMENTS; i++) {
+                add_vec(hps, 3U + (3U * s), sk_vec3_cross(sk_vec3_sub(pt, f->pos_m[s]), js), wk);
+                if ((s == 0U) || (m->seg[s].parent < 0)) {
+                    break;
+                }
+                s = (uint32_t)m->seg[s].parent;
+            }
+        }
+        (void)memcpy(w->fac, w->jtj, sizeof(float) * n * n);
+        for (i = 0U; i < n; i++) {
+            w->fac[(i * n) + i] += 1.0e-6f;
+        }
+        if (sk_linalg_spd_solve(w->fac, n, hps, w->dx) == SK_OK) {
+            float a = 0.0f;
+            float b = 0.0f;
+            for (i = 0U; i < n; i++) {
+                a += hps[i] * w->dx[i];
+                b += w->g[i] * w->dx[i];
+            }
+            *info = hss - a;
+            *grad = gs - b;
+            ok = (*info > 0.0f) && (isfinite(*grad) != 0);
+            if (!ok) {
+                *info = 0.0f;
+                *grad = 0.0f;
+            }
+        }
+    }
+    return ok;
+}
+
 sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg,
                           uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
                           sk_solve_info_t *info)

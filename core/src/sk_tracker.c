@@ -47,6 +47,9 @@ static void params_fill(sk_params_t *p)
     p->seg_tau_s = 1.0f;
     p->height_m = 0.0f;
     p->init_max_rms_m = 0.05f;
+    p->size_window_s = 2.0f;
+    p->size_rounds = 3U;
+    p->size_info_min = 100.0f;
     p->init_window = 1U;
     p->init_hold = true;
     sk_solve_params_default(&p->solve);
@@ -72,6 +75,8 @@ static bool params_ok(const sk_params_t *p)
            (p->kf_slow_r > 0.0f) && (p->kf_tie_r > 0.0f) && (p->kf_init_var > 0.0f) &&
            (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
            (p->height_m >= 0.0f) && (p->height_m < 10.0f) && (p->init_max_rms_m > 0.0f) &&
+           (p->size_window_s >= 0.0f) && (p->size_window_s < 100.0f) && (p->size_rounds <= 100U) &&
+           (p->size_info_min > 0.0f) && (p->size_info_min < 1.0e9f) &&
            (p->init_window >= 1U) && (p->init_window <= SK_INIT_WINDOW) &&
            (p->solve.max_iter >= 1U) && (p->solve.max_iter <= SK_SOLVE_MAX_ITER) && (p->solve.w_limit >= 0.0f) &&
            (p->solve.w_prior > 0.0f) && (p->solve.w_prior_free > 0.0f) && (p->solve.w_prior_root > 0.0f);
@@ -244,6 +249,16 @@ static void start_from_pose(sk_tracker_t *t, const sk_pose_t *pose)
     t->lambda_pos = 0U;
     t->lambda_sum = 0.0f;
     t->cost_level = 0.0f;
+    t->size_info = 0.0f;
+    t->size_grad = 0.0f;
+    t->size_elapsed_s = 0.0f;
+    t->size_round = 0U;
+    for (j = 0U; j < SK_MAX_SEGMENTS; j++) {
+        t->size_u[j] = sk_vec3(0.0f, 0.0f, 0.0f);
+        if (j < t->model.n_segments) {
+            t->size_u[j] = sk_mat3_tmulv(t->frames.rmat[j], sk_vec3_sub(t->frames.pos_m[j], t->frames.pos_m[0]));
+        }
+    }
 }
 
 static sk_status_t run_init(sk_tracker_t *t, sk_pose_t *pose)
@@ -663,6 +678,55 @@ static bool reacquire(sk_tracker_t *t, uint32_t n_active)
     return better;
 }
 
+/* Size refinement after a start [skeltrack] (docs/algorithms.md 6.4): one
+ * frame's pose says little about the bones' length (the start's marker
+ * offsets absorb a wrong size), but joints that bend show it. Over each
+ * round (size_window_s, and at least size_info_min of information, so
+ * that standing still decides nothing) the size information of the good
+ * frames is summed (sk_solve_scale_info, each marker's offset taken as
+ * the start would have found it at the other size: size_u). At the
+ * round's end the model is scaled by the Gauss-Newton step, at most
+ * SK_SIZE_STEP_MAX, and every offset moved with it. size_rounds rounds;
+ * none when params.height_m gives the height. */
+#define SK_SIZE_STEP_MAX 0.05f
+static void refine_size(sk_tracker_t *t, uint32_t n_tg)
+{
+    float info = 0.0f;
+    float grad = 0.0f;
+    if ((t->params.size_window_s > 0.0f) && (t->size_round < t->params.size_rounds) && !(t->params.height_m > 0.0f)) {
+        if (sk_solve_scale_info(&t->model, &t->params.solve, t->tg, n_tg, &t->pose_pred, &t->pose, t->size_u, &t->sw,
+                                &info, &grad)) {
+            t->size_info += info;
+            t->size_grad += grad;
+        }
+        t->size_elapsed_s += t->dt_s;
+        if ((t->size_elapsed_s >= t->params.size_window_s) && (t->size_info >= t->params.size_info_min)) {
+            {
+                float sg = -t->size_grad / t->size_info;
+                sg = (sg > SK_SIZE_STEP_MAX) ? SK_SIZE_STEP_MAX : sg;
+                sg = (sg < -SK_SIZE_STEP_MAX) ? -SK_SIZE_STEP_MAX : sg;
+                if (sk_model_scale(t->model_ref, t->model.height_m * (1.0f + sg), &t->model) == SK_OK) {
+                    uint32_t m;
+                    uint32_t s;
+                    for (m = 0U; m < t->n_markers; m++) {
+                        sk_vec3_t d = sk_vec3_scale(t->size_u[t->marker[m].segment], sg);
+                        t->marker[m].off_m = sk_vec3_sub(t->marker[m].off_m, d);
+                        t->marker[m].off_slow_m = sk_vec3_sub(t->marker[m].off_slow_m, d);
+                    }
+                    for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+                        t->size_u[s] = sk_vec3_scale(t->size_u[s], 1.0f + sg);
+                    }
+                    (void)sk_fk(&t->model, &t->pose, &t->frames);
+                }
+            }
+            t->size_info = 0.0f;
+            t->size_grad = 0.0f;
+            t->size_elapsed_s = 0.0f;
+            t->size_round++;
+        }
+    }
+}
+
 static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
 {
     sk_solve_info_t info;
@@ -746,6 +810,9 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         bad = true;
     }
     update_velocity(t, !bad);
+    if (!bad) {
+        refine_size(t, n_tg);
+    }
     if (bad) {
         t->bad_run++;
         t->count.bad_frames++;

@@ -206,12 +206,87 @@ static void test_iteration_cap(void **state)
     assert_int_equal(info.iterations, 1);
 }
 
+/* The size information (sk_solve_scale_info) finds a model 4 % too large or
+ * too small from one bent pose, with the pose marginalized: targets made on
+ * the scaled model, local points held (u = NULL); and with the local points
+ * the start frame would have given at the wrong size (u = each segment's
+ * origin less the root's at the start, in its frame). First-order
+ * Gauss-Newton: within 0.8 % of the 4 %. */
+static void test_scale_info(void **state)
+{
+    const sk_model_t *models[2] = {sk_model_sheep(), sk_model_human()};
+    static const float ks[2] = {1.04f, 0.96f};
+    sk_solve_params_t p;
+    int mi, ki, trial;
+    (void)state;
+    sk_solve_params_default(&p);
+    p.max_iter = SK_SOLVE_MAX_ITER;
+    for (mi = 0; mi < 2; mi++) {
+        const sk_model_t *m = models[mi];
+        for (ki = 0; ki < 2; ki++) {
+            static sk_model_t big;
+            assert_int_equal(sk_model_scale(m, ks[ki] * m->height_m, &big), SK_OK);
+            for (trial = 0; trial < 4; trial++) {
+                sk_pose_t truth, est, p0;
+                sk_frames_t f0, fb0;
+                sk_target_t tg[SK_MAX_TARGETS];
+                sk_vec3_t u[SK_MAX_SEGMENTS];
+                float info, grad, sg;
+                uint32_t n, k, s;
+                random_pose(m, &truth, 0.6f);
+                /* held local points */
+                n = make_targets(&big, &truth, tg, 3, -1);
+                est = truth;
+                assert_true(sk_solve_pose(m, &p, tg, n, NULL, &est, &W, NULL) != SK_E_ARG);
+                assert_true(sk_solve_scale_info(m, &p, tg, n, NULL, &est, NULL, &W, &info, &grad));
+                sg = -grad / info;
+                assert_true(fabsf(sg - (ks[ki] - 1.0f)) < 0.008f);
+                /* local points from a start in the rest pose at the wrong size */
+                sk_pose_rest(m, &p0);
+                sk_fk(m, &p0, &f0);
+                sk_fk(&big, &p0, &fb0);
+                for (s = 0; s < m->n_segments; s++)
+                    u[s] = sk_mat3_tmulv(f0.rmat[s], sk_vec3_sub(f0.pos_m[s], f0.pos_m[0]));
+                for (k = 0; k < n; k++) {
+                    sk_vec3_t z0 = sk_frames_point(&fb0, tg[k].segment, tg[k].local_m);
+                    tg[k].local_m = sk_mat3_tmulv(f0.rmat[tg[k].segment], sk_vec3_sub(z0, f0.pos_m[tg[k].segment]));
+                }
+                est = truth;
+                assert_true(sk_solve_pose(m, &p, tg, n, NULL, &est, &W, NULL) != SK_E_ARG);
+                assert_true(sk_solve_scale_info(m, &p, tg, n, NULL, &est, u, &W, &info, &grad));
+                sg = -grad / info;
+                assert_true(fabsf(sg - (ks[ki] - 1.0f)) < 0.008f);
+                /* the held-offset estimate cannot see this error as well */
+                if (trial == 0) {
+                    float i2, g2;
+                    assert_true(sk_solve_scale_info(m, &p, tg, n, NULL, &est, NULL, &W, &i2, &g2));
+                    print_message("%s k %.2f: with u %.4f, held %.4f\n", m->name, (double)ks[ki], (double)sg,
+                                  (double)(-g2 / i2));
+                }
+            }
+        }
+    }
+    /* bad input: a non-finite target */
+    {
+        const sk_model_t *m = sk_model_human();
+        sk_pose_t est;
+        sk_target_t tg[SK_MAX_TARGETS];
+        float info = 1.0f, grad = 1.0f;
+        uint32_t n;
+        random_pose(m, &est, 0.3f);
+        n = make_targets(m, &est, tg, 2, -1);
+        tg[3].target_m.x = NAN;
+        assert_false(sk_solve_scale_info(m, &p, tg, n, NULL, &est, NULL, &W, &info, &grad));
+        assert_true(info == 0.0f && grad == 0.0f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_recovers_pose), cmocka_unit_test(test_unobserved_segment_holds),
         cmocka_unit_test(test_limits_respected), cmocka_unit_test(test_bad_input),
-        cmocka_unit_test(test_iteration_cap),
+        cmocka_unit_test(test_iteration_cap), cmocka_unit_test(test_scale_info),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

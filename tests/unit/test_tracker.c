@@ -127,13 +127,11 @@ typedef struct {
 
 static frame_buf_t FB;
 
-static void frame_at(const scene_t *sc, uint32_t i, uint64_t hidden, frame_buf_t *b)
+static void frame_of_pose(const scene_t *sc, const sk_pose_t *pp, uint32_t i, uint64_t hidden, frame_buf_t *b)
 {
-    sk_pose_t p;
     sk_frames_t f;
     uint32_t k, j;
-    pose_at(sc->m, i, &p);
-    assert_int_equal(sk_fk(sc->m, &p, &f), SK_OK);
+    assert_int_equal(sk_fk(sc->m, pp, &f), SK_OK);
     b->n = 0;
     for (k = 0; k < sc->n; k++) {
         if ((hidden >> k) & 1U) continue;
@@ -162,6 +160,13 @@ static void frame_at(const scene_t *sc, uint32_t i, uint64_t hidden, frame_buf_t
     b->fr.t_us = (int64_t)i * DT_US;
     b->fr.n_obs = b->n;
     b->fr.xyz = b->xyz;
+}
+
+static void frame_at(const scene_t *sc, uint32_t i, uint64_t hidden, frame_buf_t *b)
+{
+    sk_pose_t p;
+    pose_at(sc->m, i, &p);
+    frame_of_pose(sc, &p, i, hidden, b);
 }
 
 /* append one extra point (who = -1: not a marker) */
@@ -811,6 +816,87 @@ static void test_determinism(void **state)
     assert_true(T.count.frames_tracked > 190U);
 }
 
+/* Size refinement (docs/algorithms.md 6.4): a subject 5 % taller than the
+ * model the start was given, moving knees and elbows. The start's offsets
+ * absorb the wrong size; three rounds of at least 2 s bring the model's
+ * height within 2 % of the truth (measured 1.5 %; the marker offsets keep
+ * part of the error) and the joint error of the last second under half of
+ * the same run's with the refinement off (measured 8.2 against 25.6 mm). With params.height_m set nothing moves. */
+/* a deeper motion than pose_at's: hips, knees, shoulders and elbows through
+ * a metre of arc at 0.5 Hz */
+static void size_pose_at(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    float w = sinf(6.2831853f * 0.5f * (float)i * 0.01f);
+    pose_at(m, i, p);
+    set_rv(p, m, "l_thigh", sk_vec3(0.0f, -0.5f - 0.4f * w, 0.0f));
+    set_rv(p, m, "r_thigh", sk_vec3(0.0f, -0.5f + 0.4f * w, 0.0f));
+    set_rv(p, m, "l_shank", sk_vec3(0.0f, 0.9f + 0.5f * w, 0.0f));
+    set_rv(p, m, "r_shank", sk_vec3(0.0f, 0.9f - 0.5f * w, 0.0f));
+    set_rv(p, m, "l_upperarm", sk_vec3(0.6f, -0.5f * w, 0.0f));
+    set_rv(p, m, "r_upperarm", sk_vec3(-0.6f, 0.5f * w, 0.0f));
+    set_rv(p, m, "l_forearm", sk_vec3(0.0f, -0.9f - 0.5f * w, 0.0f));
+    set_rv(p, m, "r_forearm", sk_vec3(0.0f, -0.9f + 0.5f * w, 0.0f));
+}
+
+static float size_run(const sk_model_t *big, const sk_params_t *pp, uint32_t nf, float *err_out)
+{
+    scene_t sc;
+    sk_pose_t p0;
+    uint32_t i;
+    float sum = 0.0f;
+    uint32_t cnt = 0;
+    rng = 12345U; /* the same shuffles in every run */
+    scene_make(&sc, big, 3);
+    assert_int_equal(sk_tracker_init(&T, pp, sk_model_human()), SK_OK);
+    size_pose_at(big, 0, &p0);
+    assert_int_equal(sk_tracker_set_pose(&T, &p0, sk_model_human()->height_m), SK_OK);
+    for (i = 0; i < nf; i++) {
+        sk_pose_t pi;
+        size_pose_at(big, i, &pi);
+        frame_of_pose(&sc, &pi, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_true(R.pose_valid);
+        if (i >= nf - 100U) {
+            sk_frames_t f;
+            sk_vec3_t jt[SK_MAX_JOINTS];
+            uint32_t k;
+            sk_fk(big, &pi, &f);
+            sk_fk_joints(big, &f, jt);
+            for (k = 0; k < big->n_joints; k++) sum += sk_vec3_dist(jt[k], R.joints_m[k]) / (float)big->n_joints;
+            cnt++;
+        }
+    }
+    assert_int_equal(T.count.lost_events, 0);
+    *err_out = sum / (float)cnt;
+    return T.model.height_m;
+}
+
+static void test_size_refinement(void **state)
+{
+    static sk_model_t big;
+    sk_params_t p;
+    float h_true, h_on, h_off, h_given, e_on, e_off, e_given;
+    (void)state;
+    h_true = 1.05f * sk_model_human()->height_m;
+    assert_int_equal(sk_model_scale(sk_model_human(), h_true, &big), SK_OK);
+    default_params(&p);
+    p.size_info_min = 10.0f; /* this motion gathers about 5 a second */
+    h_on = size_run(&big, &p, 900, &e_on);
+    p.size_rounds = 0;
+    h_off = size_run(&big, &p, 900, &e_off);
+    default_params(&p);
+    p.height_m = sk_model_human()->height_m;
+    h_given = size_run(&big, &p, 900, &e_given);
+    print_message("height %.4f -> %.4f (truth %.4f); joint error on %.2f mm, off %.2f mm\n",
+                  (double)sk_model_human()->height_m, (double)h_on, (double)h_true, (double)(1e3f * e_on),
+                  (double)(1e3f * e_off));
+    assert_true(fabsf(h_on / h_true - 1.0f) < 0.02f);
+    assert_true(h_off == sk_model_human()->height_m);
+    assert_true(h_given == sk_model_human()->height_m);
+    assert_true(e_given == e_off);
+    assert_true(e_on < 0.5f * e_off);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -824,6 +910,7 @@ int main(void)
         cmocka_unit_test(test_velocity_after_gap),
         cmocka_unit_test(test_new_marker),
         cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_size_refinement),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

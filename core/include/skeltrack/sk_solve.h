@@ -90,6 +90,19 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
                           uint32_t n_tg, const sk_pose_t *prior, sk_pose_t *pose, sk_solve_work_t *w,
                           sk_solve_info_t *info);
 
+/*
+ * Size information at a solved pose (docs/algorithms.md 6.4): with every
+ * bone scaled by (1 + sigma) about the root and the targets' local points
+ * held (or, with u_local, moved by -sigma u_local[s] in the frame of their
+ * segment s: the offsets a start would have found at that size), *info is the curvature of the cost in sigma with the pose
+ * marginalized out and *grad its slope at sigma = 0 (halved, as g).
+ * Returns false (both 0) on bad input or a singular system. Uses w's
+ * buffers; call after sk_solve_pose on the same targets.
+ */
+bool sk_solve_scale_info(const sk_model_t *m, const sk_solve_params_t *p, const sk_target_t *tg, uint32_t n_tg,
+                         const sk_pose_t *prior, const sk_pose_t *pose, const sk_vec3_t *u_local, sk_solve_work_t *w,
+                         float *info, float *grad);
+
 /* The joint-limit cost l(C) of a pose (unweighted sum of squared excess, rad^2). */
 float sk_solve_limit_cost(const sk_model_t *m, const sk_pose_t *pose);
 

@@ -109,6 +109,11 @@ typedef struct {
     float seg_tau_s;         /* time constant of the association statistics */
     float height_m;          /* subject height for the standing start; 0 = estimate */
     float init_max_rms_m;    /* standing start declines above this fit RMS */
+    float size_window_s;     /* size refinement after a start: length of one round, s; 0 = off
+                                (docs/algorithms.md 6.4) */
+    uint32_t size_rounds;    /* rounds of size refinement after a start */
+    float size_info_min;     /* size information a round needs before it decides, m^2
+                                (a subject standing still gathers next to none) */
     uint32_t init_window;    /* pose-database start: frames its candidates are tracked over
                                 before the lowest lambda wins (paper IV-A), 1..SK_INIT_WINDOW;
                                 1 (default) = decide on the first frame (docs/posedb.md) */
@@ -241,6 +246,11 @@ typedef struct {
     bool ext_pose_set;
     sk_pose_t ext_pose;
     float ext_height_m;
+    float size_info;             /* size refinement: summed information of this round */
+    float size_grad;             /* ... and its summed slope */
+    float size_elapsed_s;        /* time into this round */
+    uint32_t size_round;         /* rounds done since the start */
+    sk_vec3_t size_u[SK_MAX_SEGMENTS]; /* each segment's origin less the root's at the start, in its frame */
     sk_counters_t count;
     /* per-frame work */
     uint32_t n_valid;
