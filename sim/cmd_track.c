@@ -28,7 +28,7 @@ static void usage(FILE *f)
             "heading of the free fit) and keeps that fit when it explains the points within 4 mm RMS\n"
             "of the free fit; --no-init-hold keeps the free fit alone (docs/algorithms.md 8.1;\n"
             "--init-hold, the default, is still accepted).\n"
-            "After a start the model's size is refined from the first seconds of motion, in rounds of\n"
+            "After a standing start the model's size is refined from the first seconds of motion, in rounds of\n"
             "at least 2 s (docs/algorithms.md 6.4); --size-rounds N sets how many (default 3; 0 = off;\n"
             "none by default after --init oracle or with --height).\n");
 }

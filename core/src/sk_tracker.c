@@ -687,13 +687,16 @@ static bool reacquire(sk_tracker_t *t, uint32_t n_active)
  * the start would have found it at the other size: size_u). At the
  * round's end the model is scaled by the Gauss-Newton step, at most
  * SK_SIZE_STEP_MAX, and every offset moved with it. size_rounds rounds;
- * none when params.height_m gives the height. */
+ * none when params.height_m gives the height, and none after the
+ * pose-database and k-means starts (tuned on standing starts only; after
+ * the pose-database start it cost the tennis serve 99.23 -> 96.49 %). */
 #define SK_SIZE_STEP_MAX 0.05f
 static void refine_size(sk_tracker_t *t, uint32_t n_tg)
 {
     float info = 0.0f;
     float grad = 0.0f;
-    if ((t->params.size_window_s > 0.0f) && (t->size_round < t->params.size_rounds) && !(t->params.height_m > 0.0f)) {
+    if ((t->params.size_window_s > 0.0f) && (t->size_round < t->params.size_rounds) && !(t->params.height_m > 0.0f) &&
+        (t->params.init_method != SK_INIT_POSEDB) && (t->params.init_method != SK_INIT_KMEANS)) {
         if (sk_solve_scale_info(&t->model, &t->params.solve, t->tg, n_tg, &t->pose_pred, &t->pose, t->size_u, &t->sw,
                                 &info, &grad)) {
             t->size_info += info;

@@ -109,7 +109,7 @@ typedef struct {
     float seg_tau_s;         /* time constant of the association statistics */
     float height_m;          /* subject height for the standing start; 0 = estimate */
     float init_max_rms_m;    /* standing start declines above this fit RMS */
-    float size_window_s;     /* size refinement after a start: length of one round, s; 0 = off
+    float size_window_s;     /* size refinement after a standing or external start: one round, s; 0 = off
                                 (docs/algorithms.md 6.4) */
     uint32_t size_rounds;    /* rounds of size refinement after a start */
     float size_info_min;     /* size information a round needs before it decides, m^2
