@@ -329,6 +329,10 @@ static uint32_t drop_outliers(sk_tracker_t *t)
     return dropped;
 }
 
+/* Share of the newest first difference in a marker's velocity (algorithms.md
+ * 6.3); the pose velocities have their own smoothing, params.vel_alpha. */
+#define SK_MARKER_VEL_NEW 0.7f
+
 static void update_markers(sk_tracker_t *t)
 {
     uint32_t m;
@@ -345,7 +349,8 @@ static void update_markers(sk_tracker_t *t)
                 /* a jump of the whole cloud is not the marker's velocity */
                 sk_vec3_t v = sk_vec3_scale(sk_vec3_sub(z, sk_vec3_add(mk->pos_m, t->frame_shift)), 1.0f / t->dt_s);
                 if (mk->seen_last >= SK_SEEN_VEL) {
-                    mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 0.3f), sk_vec3_scale(v, 0.7f));
+                    mk->vel_mps = sk_vec3_add(sk_vec3_scale(mk->vel_mps, 1.0f - SK_MARKER_VEL_NEW),
+                                              sk_vec3_scale(v, SK_MARKER_VEL_NEW));
                 } else {
                     /* the first difference after a gap: the zero velocity
                      * before it is no estimate to blend with (a hand
