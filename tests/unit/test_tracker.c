@@ -895,6 +895,25 @@ static void test_size_refinement(void **state)
     assert_true(h_given == sk_model_human()->height_m);
     assert_true(e_given == e_off);
     assert_true(e_on < 0.5f * e_off);
+    /* a subject standing still: the round gathers no information and ends
+     * unchanged after ten windows (20 s), which bounds the extra work */
+    {
+        scene_t sc;
+        sk_pose_t p0;
+        uint32_t i;
+        default_params(&p);
+        scene_make(&sc, &big, 3);
+        assert_int_equal(sk_tracker_init(&T, &p, sk_model_human()), SK_OK);
+        size_pose_at(&big, 0, &p0);
+        assert_int_equal(sk_tracker_set_pose(&T, &p0, sk_model_human()->height_m), SK_OK);
+        for (i = 0; i < 2005; i++) {
+            frame_of_pose(&sc, &p0, i, 0, &FB);
+            assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        }
+        print_message("standing still: rounds %u, information %.3g m^2\n", T.size_round, (double)T.size_info);
+        assert_int_equal(T.size_round, 1);
+        assert_true(T.model.height_m == sk_model_human()->height_m);
+    }
 }
 
 int main(void)
