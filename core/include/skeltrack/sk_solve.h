@@ -94,8 +94,9 @@ sk_status_t sk_solve_pose(const sk_model_t *m, const sk_solve_params_t *p, const
  * Size information at a solved pose (docs/algorithms.md 6.4): with every
  * bone scaled by (1 + sigma) about the root and the targets' local points
  * held (or, with u_local, moved by -sigma u_local[s] in the frame of their
- * segment s: the offsets a start would have found at that size), *info is the curvature of the cost in sigma with the pose
- * marginalized out and *grad its slope at sigma = 0 (halved, as g).
+ * segment s: the offsets a start would have found at that size), *info is
+ * the curvature of the cost in sigma with the pose marginalized out and
+ * *grad its slope at sigma = 0 (halved, as g).
  * Returns false (both 0) on bad input or a singular system. Uses w's
  * buffers; call after sk_solve_pose on the same targets.
  */
