@@ -507,9 +507,10 @@ static sk_status_t solve_core(const sk_model_t *m, const sk_solve_params_t *p, c
 }
 
 /* The size information of a solved pose [skeltrack]: the model's bones
- * scaled by (1 + sigma) about the root, the targets' local points held.
- * The origin of segment a then moves by sigma (pos_a - pos_root), so the
- * Jacobian column of every target on a is that difference. The pose is
+ * scaled by (1 + sigma) about the root. The origin of segment a then moves
+ * by sigma (pos_a - pos_root); with u_local, a target's local point also
+ * moves by -sigma u_local[a], which the world sees as -sigma R_a u_local[a].
+ * The sum of the two is the target's Jacobian column. The pose is
  * marginalized out (Schur complement on the normal equations at the
  * result): *info = h_ss - h_ps^T H^-1 h_ps, *grad = g_s - h_ps^T H^-1 g.
  * -grad / info is the Gauss-Newton change of sigma this frame asks for.

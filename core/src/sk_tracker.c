@@ -686,51 +686,63 @@ static bool reacquire(sk_tracker_t *t, uint32_t n_active)
 /* Size refinement after a start [skeltrack] (docs/algorithms.md 6.4): one
  * frame's pose says little about the bones' length (the start's marker
  * offsets absorb a wrong size), but joints that bend show it. Over each
- * round (size_window_s, and at least size_info_min of information, so
- * that standing still decides nothing; a round still short of it after
- * SK_SIZE_ROUND_MAX windows ends with no change, which bounds the work) the size information of the good
- * frames is summed (sk_solve_scale_info, each marker's offset taken as
- * the start would have found it at the other size: size_u). At the
- * round's end the model is scaled by the Gauss-Newton step, at most
- * SK_SIZE_STEP_MAX, and every offset moved with it. size_rounds rounds;
- * none when params.height_m gives the height, and none after the
- * pose-database and k-means starts (tuned on standing starts only; after
- * the pose-database start it cost the tennis serve 99.23 -> 96.49 %). */
+ * round the size information of the good frames is summed
+ * (sk_solve_scale_info; each marker's offset taken as the start would have
+ * found it at the other size: size_u). A round ends once it is
+ * size_window_s long and holds size_info_min of information (standing
+ * still decides nothing); then the model is scaled by the Gauss-Newton
+ * step, at most SK_SIZE_STEP_MAX. A round still short of the information
+ * after SK_SIZE_ROUND_MAX windows ends unchanged, which bounds the work.
+ * size_rounds rounds; none when params.height_m gives the height, and none
+ * after the pose-database and k-means starts (tuned on standing starts
+ * only; after the pose-database start it cost the tennis serve
+ * 99.23 -> 96.49 %). */
 #define SK_SIZE_STEP_MAX 0.05f
-#define SK_SIZE_ROUND_MAX 10.0f /* a round that gathers too little in this many windows ends unchanged */
+#define SK_SIZE_ROUND_MAX 10.0f
+
+/* Scale the model by (1 + sg) and move every marker's offsets (fast and
+ * slow) as the start would have set them at that size. */
+static void rescale_model(sk_tracker_t *t, float sg)
+{
+    if (sk_model_scale(t->model_ref, t->model.height_m * (1.0f + sg), &t->model) == SK_OK) {
+        uint32_t m;
+        uint32_t s;
+        for (m = 0U; m < t->n_markers; m++) {
+            sk_vec3_t d = sk_vec3_scale(t->size_u[t->marker[m].segment], sg);
+            t->marker[m].off_m = sk_vec3_sub(t->marker[m].off_m, d);
+            t->marker[m].off_slow_m = sk_vec3_sub(t->marker[m].off_slow_m, d);
+        }
+        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+            t->size_u[s] = sk_vec3_scale(t->size_u[s], 1.0f + sg);
+        }
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+    }
+}
+
 static void refine_size(sk_tracker_t *t, uint32_t n_tg)
 {
     float info = 0.0f;
     float grad = 0.0f;
-    if ((t->params.size_window_s > 0.0f) && (t->size_round < t->params.size_rounds) && !(t->params.height_m > 0.0f) &&
-        (t->params.init_method != SK_INIT_POSEDB) && (t->params.init_method != SK_INIT_KMEANS)) {
-        if (sk_solve_scale_info(&t->model, &t->params.solve, t->tg, n_tg, &t->pose_pred, &t->pose, t->size_u, &t->sw,
-                                &info, &grad)) {
-            t->size_info += info;
-            t->size_grad += grad;
-        }
+    bool on = (t->params.size_window_s > 0.0f) && (t->size_round < t->params.size_rounds) &&
+              !(t->params.height_m > 0.0f) && (t->params.init_method != SK_INIT_POSEDB) &&
+              (t->params.init_method != SK_INIT_KMEANS);
+    if (on && sk_solve_scale_info(&t->model, &t->params.solve, t->tg, n_tg, &t->pose_pred, &t->pose, t->size_u,
+                                  &t->sw, &info, &grad)) {
+        t->size_info += info;
+        t->size_grad += grad;
+    }
+    if (on) {
+        bool enough = (t->size_info >= t->params.size_info_min);
         t->size_elapsed_s += t->dt_s;
         if ((t->size_elapsed_s >= t->params.size_window_s) &&
-            ((t->size_info >= t->params.size_info_min) ||
-             (t->size_elapsed_s >= (SK_SIZE_ROUND_MAX * t->params.size_window_s)))) {
-            float sg = 0.0f;
-            if (t->size_info >= t->params.size_info_min) {
-                sg = -t->size_grad / t->size_info;
+            (enough || (t->size_elapsed_s >= (SK_SIZE_ROUND_MAX * t->params.size_window_s)))) {
+            if (enough) {
+                float sg = -t->size_grad / t->size_info;
                 sg = (sg > SK_SIZE_STEP_MAX) ? SK_SIZE_STEP_MAX : sg;
                 sg = (sg < -SK_SIZE_STEP_MAX) ? -SK_SIZE_STEP_MAX : sg;
-            }
-            if ((fabsf(sg) > 0.0f) && (sk_model_scale(t->model_ref, t->model.height_m * (1.0f + sg), &t->model) == SK_OK)) {
-                uint32_t m;
-                uint32_t s;
-                for (m = 0U; m < t->n_markers; m++) {
-                    sk_vec3_t d = sk_vec3_scale(t->size_u[t->marker[m].segment], sg);
-                    t->marker[m].off_m = sk_vec3_sub(t->marker[m].off_m, d);
-                    t->marker[m].off_slow_m = sk_vec3_sub(t->marker[m].off_slow_m, d);
+                if (fabsf(sg) > 0.0f) {
+                    rescale_model(t, sg);
                 }
-                for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
-                    t->size_u[s] = sk_vec3_scale(t->size_u[s], 1.0f + sg);
-                }
-                (void)sk_fk(&t->model, &t->pose, &t->frames);
             }
             t->size_info = 0.0f;
             t->size_grad = 0.0f;
