@@ -30,9 +30,27 @@ static void usage(FILE *f)
             "  --ghosts G        mean ghost points per frame (0.5)\n"
             "  --merge-mm X      markers closer than this are reported as one (5; 0 off)\n"
             "  --no-cameras      no barn camera visibility (random gaps only)\n"
+            "  --quiet           no summary line on stderr\n"
             "  --picture F.svg   side view of one frame; --picture-frame N (default middle)\n"
             "The sidecar (REC.json next to --out unless --sidecar) holds every parameter, the\n"
             "marker-to-segment map and the artifact statistics produced.\n");
+}
+
+/* Options that take a value (a trailing one without it is reported as such;
+ * anything else is an unknown option). */
+static int takes_value(const char *a)
+{
+    static const char *const valued[] = {"--model",  "--motion",   "--motion-bvh", "--out",      "--truth",
+                                         "--truth-pose", "--sidecar", "--picture",   "--seconds",  "--rate",
+                                         "--seed",   "--height",   "--markers",    "--noise-mm", "--wobble-mm",
+                                         "--shift-mm", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
+    size_t k;
+    for (k = 0; k < sizeof valued / sizeof valued[0]; k++) {
+        if (strcmp(a, valued[k]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
 }
 
 static int num_arg(const char *opt, const char *s, double *v)
@@ -58,6 +76,7 @@ int cmd_synth(int argc, char **argv)
     int i;
     int have_model = 0;
     int have_seconds = 0;
+    int quiet = 0;
     int rc = 0;
 
     synth_params_default(&p, "sheep");
@@ -72,6 +91,14 @@ int cmd_synth(int argc, char **argv)
         if (strcmp(a, "--no-cameras") == 0) {
             p.cameras = 0;
             continue;
+        }
+        if (strcmp(a, "--quiet") == 0) {
+            quiet = 1;
+            continue;
+        }
+        if (!takes_value(a)) {
+            cli_error("synth: unknown option '%s' (try --help)", a);
+            return 2;
         }
         if (v == NULL) {
             cli_error("synth: %s needs a value (try --help)", a);
@@ -199,7 +226,7 @@ int cmd_synth(int argc, char **argv)
         cli_error("synth: %s", err);
         rc = 1;
     }
-    if (rc == 0) {
+    if (rc == 0 && !quiet) {
         const synth_stats_t *s = &r.stats;
         fprintf(stderr,
                 "synth: %s %s, %ld frames at %g Hz, %d markers + %d ghost slots, height %.3f m; "

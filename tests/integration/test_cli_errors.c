@@ -88,6 +88,8 @@ static const cli_case_t CASES[] = {
      NULL},
     {"synth_unwritable_truth", SYNTH " --truth /nonexistent/dir/t.csv", "/nonexistent/dir/t.csv", NULL},
     {"synth_unknown_option", SYNTH " --bogus", "--bogus", NULL},
+    {"synth_trailing_unknown_flag", SYNTH " --bogus", "unknown option", NULL},
+    {"synth_trailing_option_without_value", SYNTH " --seed", "needs a value", NULL},
     {"synth_missing_model", "synth --seconds 0.2 --out @/s.c3d", "--model", NULL},
     {"synth_option_without_value", "synth --model sheep --seconds 0.2 --out", "--out", NULL},
     {"synth_missing_motion_bvh", SYNTH " --model human --motion-bvh @/missing.bvh", "@/missing.bvh", NULL},
