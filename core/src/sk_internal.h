@@ -42,6 +42,7 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
 /* Exchange stage-1 labels of nearby markers on different segments when the
  * skeleton's prediction clearly prefers it; returns the exchanges made. */
 uint32_t sk_label_swap_check(sk_tracker_t *t);
+uint32_t sk_label_return_check(sk_tracker_t *t);
 /* After a solve (t->frames at this frame's pose): a label whose point lies
  * far from its marker (SK_MOVE_MIN_M) and clearly nearer where an unlabeled
  * marker of the same segment should be moves to that marker (the label went

@@ -543,6 +543,52 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
     }
 }
 
+/* The return check [skeltrack], after stage 1 and the swap check, before the
+ * solve. A marker seen in the last frame whose stage-1 point lies clearly
+ * nearer to where a returning marker of its own segment (active, unlabeled,
+ * not seen in the last frame) is predicted than to its own prediction gives
+ * the label up; stage 2 then gives the point to whichever of the two the
+ * solved skeleton puts nearer. Predictions from the predicted pose C^_t.
+ * Why: when one marker of a segment is hidden in the frame its neighbour
+ * reappears, stage 1 (rows: markers seen in the last frame) offers the
+ * neighbour's point to the hidden one's velocity prediction alone; with two
+ * markers left on the segment the solve fits the exchange, and the swap and
+ * move checks then see nothing wrong. */
+uint32_t sk_label_return_check(sk_tracker_t *t)
+{
+    uint32_t a;
+    uint32_t released = 0U;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M;
+    /* scratch: the solver sets its trial frames anew in every trial */
+    sk_frames_t *fp = &t->sw.tframes;
+    (void)sk_fk(&t->model, &t->pose_pred, fp);
+    for (a = 0U; a < t->n_markers; a++) {
+        const sk_marker_t *ma = &t->marker[a];
+        int16_t oa = t->marker_obs[a];
+        if ((oa >= 0) && ((uint32_t)oa < t->n_valid)) {
+            sk_vec3_t z = t->obs[oa];
+            float own = sk_vec3_dist2(sk_frames_point(fp, ma->segment, ma->off_m), z);
+            bool release = false;
+            bool far = (own > min2);
+            uint32_t b;
+            for (b = 0U; far && (b < t->n_markers) && !release; b++) {
+                const sk_marker_t *mb = &t->marker[b];
+                if ((b != a) && (mb->active != 0U) && (mb->segment == ma->segment) && (t->marker_obs[b] < 0) &&
+                    (mb->seen_last == 0U)) {
+                    release = (sk_vec3_dist2(sk_frames_point(fp, mb->segment, mb->off_m), z) < (SK_MOVE_RATIO * own));
+                }
+            }
+            if (release) {
+                t->marker_obs[a] = -1;
+                t->obs_label[oa] = SK_LABEL_NONE;
+                released++;
+            }
+        }
+    }
+    t->count.labels_released += released;
+    return released;
+}
+
 uint32_t sk_label_move_check(sk_tracker_t *t)
 {
     uint32_t a;

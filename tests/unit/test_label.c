@@ -403,6 +403,75 @@ static void test_move_check(void **state)
     assert_int_equal(T.obs_label[0], 1);
 }
 
+/* The return check before the solve: a stage-1 label whose point lies where
+ * a returning marker of the same segment is predicted (and far from its own
+ * prediction) is given up at once, for stage 2 to decide; not when the point
+ * is near its own marker, not for a marker seen in the last frame, labeled
+ * already, inactive or on another segment, and not when the returning marker
+ * is not clearly nearer. Same distances as the move check (own 30 mm,
+ * returning 3 mm); predictions from the predicted pose (here the rest pose). */
+static void return_setup(int32_t s, int32_t s_other)
+{
+    move_setup(s, s_other);
+    T.pose_pred = T.pose;
+}
+
+static void test_return_check(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    int32_t s2 = sk_model_find_segment(m, "r_hand");
+    uint32_t before;
+    (void)state;
+    assert_true((s >= 0) && (s2 >= 0));
+    /* the point sits where returning marker 1 should be: released */
+    return_setup(s, s);
+    before = T.count.labels_released;
+    assert_int_equal(sk_label_return_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    assert_int_equal(T.marker_obs[1], -1); /* stage 2 decides, not this check */
+    assert_int_equal(T.count.labels_released, before + 1U);
+    /* the same, but the pose prediction moved the segment: the check uses it
+     * (a point that fitted at rest is 30 mm off once the hand is predicted 30 mm away) */
+    return_setup(s, s);
+    T.pose_pred.root_m = sk_vec3_add(T.pose.root_m, sk_vec3(0.0f, 0.0f, 0.06f));
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* the point near its own marker (10 mm): kept */
+    return_setup(s, s);
+    T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.12f);
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.obs_label[0], 0);
+    /* marker 1 was seen in the last frame: it is no returning marker */
+    return_setup(s, s);
+    T.marker[1].seen_last = 1U;
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* marker 1 labeled already this frame */
+    return_setup(s, s);
+    T.marker_obs[1] = 1;
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* marker 1 inactive */
+    return_setup(s, s);
+    T.marker[1].active = 0U;
+    assert_int_equal(sk_label_return_check(&T), 0);
+    /* marker 1 rides another segment */
+    return_setup(s, s2);
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* not clearly nearer: the point 20 mm from marker 1's place and 30 mm
+     * from marker 0's is no release (400 > 0.25 * 900 mm^2) */
+    return_setup(s, s);
+    T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.08f);
+    T.marker[1].off_m = sk_vec3(0.035f, 0.0f, -0.13f);
+    T.obs[0] = sk_frames_point(&T.frames, (uint32_t)s, sk_vec3(0.035f, 0.0f, -0.11f));
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+}
+
 /* one candidate frame: the points given, all unlabeled */
 static void cand_frame(const sk_vec3_t *z, uint32_t n, int64_t t_us)
 {
@@ -485,6 +554,7 @@ int main(void)
         cmocka_unit_test(test_pred_unbalanced),
         cmocka_unit_test(test_stage_skeleton),
         cmocka_unit_test(test_move_check),
+        cmocka_unit_test(test_return_check),
         cmocka_unit_test(test_candidates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -181,6 +181,7 @@ typedef struct {
     uint32_t outliers_dropped;
     uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
     uint32_t labels_moved;     /* labels moved to a neighbouring marker of their segment after the solve */
+    uint32_t labels_released;  /* stage-1 labels given up for a returning marker of the segment */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
     uint32_t reacquisitions;   /* frames where the body was found again by ICP of the skeleton */
