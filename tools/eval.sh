@@ -92,6 +92,31 @@ if [ -d "$DATA" ]; then
 else
     echo "| (../shared/data absent: skipped) | | | | | | | | | |"
 fi
+echo
+echo "### Real recordings over six shuffle seeds"
+echo
+echo "The table above is one frame order per recording (\`--seed 1\`, the default). The order of the points in a frame changes the"
+echo "rounding of sums and the order of near-ties, and on the fast or sparse real recordings that moves labeling by several points."
+echo "Command per cell: the row above with \`--seed N\`, N = 1..6; mean, population standard deviation, lowest and highest accuracy."
+echo
+echo "| file | mean acc. | sd | lowest | highest | mean labeled |"
+echo "|---|---|---|---|---|---|"
+if [ -d "$DATA" ]; then
+    for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
+        [ -f "$f" ] || continue
+        b=$(basename "$f")
+        case $b in *2players*) continue ;; esac
+        for sd in 1 2 3 4 5 6; do
+            "$S" track --model human --init tpose --in "$f" --seed "$sd" > "$E/seed_${sd}_$b.txt" 2>/dev/null || true
+        done
+        for sd in 1 2 3 4 5 6; do
+            echo "$(num "$E/seed_${sd}_$b.txt" labeling_accuracy) $(num "$E/seed_${sd}_$b.txt" labeled_fraction)"
+        done | awk -v b="$b" 'NF == 2 { n++; s += $1; q += $1 * $1; l += $2; if (n == 1 || $1 < lo) lo = $1; if (n == 1 || $1 > hi) hi = $1 }
+            END { if (n > 0) { m = s / n; v = q / n - m * m; if (v < 0) v = 0; printf "| %s | %.5f | %.5f | %.5f | %.5f | %.5f |\n", b, m, sqrt(v), lo, hi, l / n } else printf "| %s | failed | | | | |\n", b }'
+    done
+else
+    echo "| (../shared/data absent: skipped) | | | | | |"
+fi
 } > "$E/section.md"
 cat "$E/section.md"
 if [ -f docs/results.md ] && grep -q '<!-- eval:begin -->' docs/results.md; then

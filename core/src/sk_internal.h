@@ -42,6 +42,10 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
 /* Exchange stage-1 labels of nearby markers on different segments when the
  * skeleton's prediction clearly prefers it; returns the exchanges made. */
 uint32_t sk_label_swap_check(sk_tracker_t *t);
+/* Before the solve (predictions from t->pose_pred): a stage-1 label whose
+ * point lies clearly nearer where a returning marker of the same segment
+ * (active, unlabeled, not seen in the last frame) should be than to its own
+ * marker is given up, for stage 2 to decide; returns the labels given up. */
 uint32_t sk_label_return_check(sk_tracker_t *t);
 /* After a solve (t->frames at this frame's pose): a label whose point lies
  * far from its marker (SK_MOVE_MIN_M) and clearly nearer where an unlabeled
