@@ -10,6 +10,11 @@ S="$B/skeltrack"
 DATA=${SKELTRACK_DATA:-../shared/data}
 E="$B/eval"
 mkdir -p "$E"
+real_files() { # every real recording of $DATA, one path a line (no spaces in these names)
+    for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
+        [ -f "$f" ] && echo "$f"
+    done
+}
 num() { # num FILE KEY -> value of "KEY: value" from a track summary
     sed -n "s/^$2: //p" "$1" | head -n 1
 }
@@ -73,8 +78,7 @@ echo
 echo "| file | markers | frames | init frame | labeling acc. | labeled | swaps | lost | travel: windows / facing away / feet away | step p50 (us) |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 if [ -d "$DATA" ]; then
-    for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
-        [ -f "$f" ] || continue
+    for f in $(real_files); do
         b=$(basename "$f")
         if "$S" track --model human --init tpose --in "$f" --report "$E/real_$b.json" > "$E/real_$b.txt" 2> "$E/real_$b.err"; then
             mk=$("$S" info "$f" | sed -n 's/^markers: //p')
@@ -102,8 +106,7 @@ echo
 echo "| file | mean acc. | sd | lowest | highest | mean labeled |"
 echo "|---|---|---|---|---|---|"
 if [ -d "$DATA" ]; then
-    for f in "$DATA"/c3d/*.c3d "$DATA"/trc/*.trc "$DATA"/hdm05/*.c3d; do
-        [ -f "$f" ] || continue
+    for f in $(real_files); do
         b=$(basename "$f")
         case $b in *2players*) continue ;; esac
         for sd in 1 2 3 4 5 6; do
