@@ -432,8 +432,9 @@ static void test_return_check(void **state)
     assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
     assert_int_equal(T.marker_obs[1], -1); /* stage 2 decides, not this check */
     assert_int_equal(T.count.labels_released, before + 1U);
-    /* the same, but the pose prediction moved the segment: the check uses it
-     * (a point that fitted at rest is 30 mm off once the hand is predicted 30 mm away) */
+    /* the same, but the predicted pose is 60 mm higher: the check uses it, and
+     * the returning marker's predicted place is then 60 mm from the point, not
+     * clearly nearer than marker 0's */
     return_setup(s, s);
     T.pose_pred.root_m = sk_vec3_add(T.pose.root_m, sk_vec3(0.0f, 0.0f, 0.06f));
     assert_int_equal(sk_label_return_check(&T), 0);
