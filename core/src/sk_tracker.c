@@ -508,28 +508,51 @@ static void predict_pose(sk_tracker_t *t)
     }
 }
 
-/* Segments no labeled marker depends on are held where they were, not
- * extrapolated: nothing would stop them drifting at their old velocity. */
-static void hold_free_segments(sk_tracker_t *t, uint32_t n_tg)
+/* A subtree holds its rotation when fewer than SK_HOLD_LABELED labeled markers
+ * ride it although SK_HOLD_ACTIVE active ones do: one label fixes a point, not
+ * a rotation, so its segments would turn on at their old velocity. Subtrees
+ * of one or two active markers keep the extrapolation: a single label is
+ * often all they have, and holding them cost real-recording labeling
+ * (docs/results.md, session 8). */
+#define SK_HOLD_LABELED 2U
+#define SK_HOLD_ACTIVE  3U
+
+/* Count one marker on segment a and on every segment above it. */
+static void count_up_chain(const sk_tracker_t *t, uint32_t a0, uint8_t cnt[SK_MAX_SEGMENTS])
 {
-    uint8_t dep[SK_MAX_SEGMENTS];
+    uint32_t a = a0;
+    uint32_t s;
+    for (s = 0U; (s < SK_MAX_SEGMENTS) && (a < SK_MAX_SEGMENTS); s++) {
+        if (cnt[a] < 255U) {
+            cnt[a]++;
+        }
+        if ((a == 0U) || (t->model.seg[a].parent < 0)) {
+            break;
+        }
+        a = (uint32_t)t->model.seg[a].parent;
+    }
+}
+
+void sk_tracker_hold_free(sk_tracker_t *t, uint32_t n_tg)
+{
+    uint8_t lab[SK_MAX_SEGMENTS];
+    uint8_t act[SK_MAX_SEGMENTS];
     uint32_t k;
     uint32_t s;
     for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
-        dep[s] = 0U;
+        lab[s] = 0U;
+        act[s] = 0U;
     }
     for (k = 0U; k < n_tg; k++) {
-        uint32_t a = t->tg[k].segment;
-        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
-            dep[a] = 1U;
-            if ((a == 0U) || (t->model.seg[a].parent < 0)) {
-                break;
-            }
-            a = (uint32_t)t->model.seg[a].parent;
+        count_up_chain(t, t->tg[k].segment, lab);
+    }
+    for (k = 0U; k < t->n_markers; k++) {
+        if (t->marker[k].active != 0U) {
+            count_up_chain(t, t->marker[k].segment, act);
         }
     }
     for (s = 0U; s < t->model.n_segments; s++) {
-        if (dep[s] == 0U) {
+        if ((lab[s] == 0U) || ((lab[s] < SK_HOLD_LABELED) && (act[s] >= SK_HOLD_ACTIVE))) {
             t->pose_pred.q[s] = t->pose_prev.q[s];
         }
     }
@@ -796,7 +819,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     (void)sk_label_swap_check(t);
     (void)sk_label_return_check(t);
     n_tg = collect_targets(t);
-    hold_free_segments(t, n_tg);
+    sk_tracker_hold_free(t, n_tg);
     t->pose = t->pose_pred;
     st = sk_tracker_solve(t, n_tg, &t->pose, &t->pose_pred, &info);
     if (sk_label_stage_skeleton(t) > 0U) {

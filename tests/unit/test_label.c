@@ -473,6 +473,65 @@ static void test_return_check(void **state)
     assert_int_equal(T.marker_obs[0], 0);
 }
 
+/* The prediction's hold (sk_tracker_hold_free): three active markers on the
+ * left hand; pose_pred turns the hand, its parents and the right hand by
+ * 0.2 rad from pose_prev. */
+static void hold_setup(uint32_t n_active, uint32_t n_labeled, int32_t hand)
+{
+    uint32_t k;
+    uint32_t s;
+    fresh();
+    T.pose_prev = T.pose;
+    T.pose_pred = T.pose;
+    for (s = 0U; s < T.model.n_segments; s++) {
+        T.pose_pred.q[s] = sk_quat_from_rotvec(sk_vec3(0.0f, 0.2f, 0.0f));
+    }
+    for (k = 0U; k < n_active; k++) {
+        add_marker(zero(), zero(), 1U);
+        T.marker[k].segment = (uint8_t)hand;
+    }
+    for (k = 0U; k < n_labeled; k++) {
+        T.tg[k].segment = (uint32_t)hand;
+    }
+}
+
+static bool held(int32_t s)
+{
+    return memcmp(&T.pose_pred.q[s], &T.pose_prev.q[s], sizeof T.pose_pred.q[s]) == 0;
+}
+
+static void test_hold_free(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t hand = sk_model_find_segment(m, "l_hand");
+    int32_t fore = sk_model_find_segment(m, "l_forearm");
+    int32_t other = sk_model_find_segment(m, "r_hand");
+    (void)state;
+    assert_true((hand >= 0) && (fore >= 0) && (other >= 0));
+    /* two of three labeled: the labeled chain is extrapolated, the right hand
+     * (nothing labeled depends on it) is held */
+    hold_setup(3U, 2U, hand);
+    sk_tracker_hold_free(&T, 2U);
+    assert_false(held(hand));
+    assert_false(held(fore));
+    assert_true(held(other));
+    /* one of three labeled: the hand and the chain above it are held */
+    hold_setup(3U, 1U, hand);
+    sk_tracker_hold_free(&T, 1U);
+    assert_true(held(hand));
+    assert_true(held(fore));
+    assert_true(held(other));
+    /* one of two labeled: a two-marker subtree keeps the extrapolation */
+    hold_setup(2U, 1U, hand);
+    sk_tracker_hold_free(&T, 1U);
+    assert_false(held(hand));
+    assert_false(held(fore));
+    /* none labeled: held, however many markers */
+    hold_setup(2U, 0U, hand);
+    sk_tracker_hold_free(&T, 0U);
+    assert_true(held(hand));
+}
+
 /* one candidate frame: the points given, all unlabeled */
 static void cand_frame(const sk_vec3_t *z, uint32_t n, int64_t t_us)
 {
@@ -556,6 +615,7 @@ int main(void)
         cmocka_unit_test(test_stage_skeleton),
         cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_return_check),
+        cmocka_unit_test(test_hold_free),
         cmocka_unit_test(test_candidates),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
