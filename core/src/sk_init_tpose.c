@@ -37,7 +37,6 @@
 #define TP_HELD_SLACK_M 0.004f /* the held fit wins within this much RMS of the free one */
 #define TP_FLOOR_GAP_M 0.09f  /* a lowest point this far under all others is no foot (more than a foot is thick) */
 #define TP_COARSE_MAX 33U      /* coarse hypotheses: 11 headings x 3 arm poses */
-#define TP_FB_TOL 1.5f         /* a turned coarse fit within this factor of the best is a front/back tie */
 
 /* ICP fit of t->model at *pose to the valid points; returns the score.
  * held: the fit is held to its starting pose (a weak prior on every joint,
@@ -263,11 +262,13 @@ static float heading_diff(float a, float b)
 }
 
 /* Front or back [skeltrack]: the skin model is front/back symmetric but for
- * the feet, so a coarse fit turned round can score as well as the right one
- * (or better, by which segments happen to get a point). When the best
- * coarse hypothesis heading the other way scores within TP_FB_TOL of the
- * best, the feet decide: a standing subject's lowest points lie ahead of its
- * centre (c->yaw_feet); the hypothesis facing that way is made the best. */
+ * the feet, so a coarse fit turned round can score as well as the right one,
+ * or better: by which segments happen to get a point, and on a striding
+ * subject, whose legs the short coarse ICP has not bent yet, by up to 4.5
+ * times (docs/results.md, session 8). The coarse score does not tell front
+ * from back, so the feet do: a subject's lowest points lie ahead of its
+ * centre (c->yaw_feet). When the best coarse hypothesis faces away from them
+ * and one facing them exists, the best of those is taken. */
 static void front_back(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float h0, const float *rec_yaw,
                        const uint8_t *rec_arm, const float *rec_score, uint32_t n_rec)
 {
@@ -281,7 +282,7 @@ static void front_back(sk_tracker_t *t, const tp_cloud_t *c, tp_best_t *b, float
             o = k;
         }
     }
-    if ((o < n_rec) && (o_score <= (TP_FB_TOL * b->score)) && (heading_diff(best_yaw, c->yaw_feet) > 1.5707963f) &&
+    if ((o < n_rec) && (o_score < 1.0e29f) && (heading_diff(best_yaw, c->yaw_feet) > 1.5707963f) &&
         (heading_diff(rec_yaw[o], c->yaw_feet) < 1.5707963f)) {
         b->score = 1.0e30f;
         (void)try_hypothesis(t, c, b, rec_yaw[o], rec_arm[o], h0, 0.0f);

@@ -369,6 +369,19 @@ static void test_track_travel(void **state)
     assert_true(field("travel_feet_backward") == 0.0);
 }
 
+/* A standing start on a striding subject is not turned round: on walk seed
+ * 762 (a tuning recording of docs/results.md, session 8) the best coarse fit
+ * faces away from the feet and scores about 4 times better than the one
+ * facing them; the feet decide whatever the coarse scores (turned round: 26 cm mean
+ * joint error; right: 3 cm). */
+static void test_track_striding_start(void **state)
+{
+    (void)state;
+    assert_int_equal(run_tmp("synth --model human --motion walk --seconds 2 --seed 762 --out %s/stride.c3d --truth %s/stride.csv"), 0);
+    assert_int_equal(run_tmp("track --model human --init tpose --in %s/stride.c3d --truth %s/stride.csv"), 0);
+    assert_true(field("joint_error_mean_m") < 0.08);
+}
+
 static void test_models(void **state)
 {
     (void)state;
@@ -399,6 +412,7 @@ int main(void)
         cmocka_unit_test(test_convert_trc_c3d_trc),
         cmocka_unit_test(test_convert_errors),
         cmocka_unit_test(test_track_init_hold), cmocka_unit_test(test_track_travel),
+        cmocka_unit_test(test_track_striding_start),
         cmocka_unit_test(test_models),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
