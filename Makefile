@@ -99,7 +99,7 @@ check: cmocka
 demo: all
 	@BUILD=$(BUILD) sh tools/demo.sh
 
-eval: all
+eval: all posedb
 	@BUILD=$(BUILD) SKELTRACK_DATA=$(DATA) sh tools/eval.sh
 
 bench: all

@@ -27,6 +27,12 @@ row_synth() { # name model motion seconds seed init [extra track args]
     hoof=$(num "$E/$name.txt" hoof_error_mean_m); [ -n "$hoof" ] || hoof="-"
     echo "| $name | $model $motion ${secs}s seed $seed | $init${*:+ $*} | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | $hoof | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
 }
+row_again() { # source-row-name "recording" init: track an earlier row's recording again with another start
+    src=$1; rec=$2; init=$3; name="${src}_$init"
+    "$S" track --model human --init "$init" --in "$E/$src.c3d" --truth "$E/$src.csv" \
+        --report "$E/$name.json" > "$E/$name.txt"
+    echo "| $name | $rec | $init | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | - | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
+}
 {
 echo "### Synthetic recordings (generator defaults: 5 % occlusion, 0.5 ghosts/frame, 0.5 mm noise, wobble, coat shift)"
 echo
@@ -42,6 +48,12 @@ for s in 4101 4102 4103 4104 4105; do
 done
 row_synth human_walk human walk 60 4002 tpose
 row_synth human_walk_free human walk 60 4002 tpose --no-init-hold
+# the same seven human recordings from the pose-database start (build/posedb/human.skdb)
+row_again human_mixed_5min "human mixed 300s seed 4001" posedb
+for s in 4101 4102 4103 4104 4105; do
+    row_again human_mixed_5min_$s "human mixed 300s seed $s" posedb
+done
+row_again human_walk "human walk 60s seed 4002" posedb
 row_synth human_walk_oracle human walk 60 4002 oracle
 row_synth sheep_mixed sheep mixed 60 4003 oracle
 row_synth sheep_walk sheep walk 60 4004 oracle
@@ -50,6 +62,8 @@ row_synth sheep_graze sheep graze 60 4006 oracle
 echo
 # the human joint-error target over every standing-start evaluation row
 echo "Human standing start (default), mean joint error over the seven evaluation recordings (4001, 4101-4105 mixed 5 min, 4002 walk): $(for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do num "$E/$n.txt" joint_error_mean_m; done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}')."
+echo
+echo "Human pose-database start (\`--init posedb\`, build/posedb/human.skdb), the same seven: $(for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do num "$E/${n}_posedb.txt" joint_error_mean_m; done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}')."
 echo
 echo "### The update step against --no-update (same recordings)"
 echo
