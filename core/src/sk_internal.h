@@ -57,10 +57,9 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
 
 /* sk_tracker.c: after stage 1 (t->tg[0..n_tg) the targets of its labels),
  * segments no labeled marker depends on, and subtrees with at least three
- * active markers seen in the last 10 frames (or labeled now) of which fewer
- * than two are labeled, keep their rotation of t->pose_prev in t->pose_pred
- * instead of the extrapolated one: nothing would stop them drifting at
- * their old velocity. */
+ * active markers of which fewer than two are labeled, keep their rotation of
+ * t->pose_prev in t->pose_pred instead of the extrapolated one: nothing would
+ * stop them drifting at their old velocity. */
 void sk_tracker_hold_free(sk_tracker_t *t, uint32_t n_tg);
 
 /* sk_init_tpose.c: standing-pose initialization; fills t->model (scaled) and

@@ -509,16 +509,13 @@ static void predict_pose(sk_tracker_t *t)
 }
 
 /* A subtree holds its rotation when fewer than SK_HOLD_LABELED labeled markers
- * ride it although SK_HOLD_ACTIVE markers seen within the last SK_HOLD_RECENT
- * frames (or labeled now) do: one label fixes a point, not a rotation, so its
- * segments would turn on at their old velocity just when the lost markers
- * come back. Subtrees of one or two such markers keep the extrapolation: a
- * single label is often all they have; so do subtrees whose markers have
- * been gone longer, on recordings with long gaps the extrapolation follows
- * the limb better (docs/results.md, session 8). */
+ * ride it although SK_HOLD_ACTIVE active ones do: one label fixes a point, not
+ * a rotation, so its segments would turn on at their old velocity. Subtrees
+ * of one or two active markers keep the extrapolation: a single label is
+ * often all they have, and holding them cost real-recording labeling
+ * (docs/results.md, session 8). */
 #define SK_HOLD_LABELED 2U
 #define SK_HOLD_ACTIVE  3U
-#define SK_HOLD_RECENT  10U
 
 /* Count one marker on segment a and on every segment above it. */
 static void count_up_chain(const sk_tracker_t *t, uint32_t a0, uint8_t cnt[SK_MAX_SEGMENTS])
@@ -550,8 +547,7 @@ void sk_tracker_hold_free(sk_tracker_t *t, uint32_t n_tg)
         count_up_chain(t, t->tg[k].segment, lab);
     }
     for (k = 0U; k < t->n_markers; k++) {
-        if ((t->marker[k].active != 0U) &&
-            ((t->marker[k].unseen_frames <= SK_HOLD_RECENT) || (t->marker_obs[k] >= 0))) {
+        if (t->marker[k].active != 0U) {
             count_up_chain(t, t->marker[k].segment, act);
         }
     }

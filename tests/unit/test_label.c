@@ -521,16 +521,6 @@ static void test_hold_free(void **state)
     assert_true(held(hand));
     assert_true(held(fore));
     assert_true(held(other));
-    /* the same, but the third marker has been gone 11 frames: two recent
-     * markers, extrapolated; gone 10 frames: still recent, held */
-    hold_setup(3U, 1U, hand);
-    T.marker[2].unseen_frames = 11U;
-    sk_tracker_hold_free(&T, 1U);
-    assert_false(held(hand));
-    hold_setup(3U, 1U, hand);
-    T.marker[2].unseen_frames = 10U;
-    sk_tracker_hold_free(&T, 1U);
-    assert_true(held(hand));
     /* one of two labeled: a two-marker subtree keeps the extrapolation */
     hold_setup(2U, 1U, hand);
     sk_tracker_hold_free(&T, 1U);
