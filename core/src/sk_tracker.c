@@ -512,8 +512,9 @@ static void predict_pose(sk_tracker_t *t)
  * ride it although SK_HOLD_ACTIVE active ones do: one label fixes a point, not
  * a rotation, so its segments would turn on at their old velocity. Subtrees
  * of one or two active markers keep the extrapolation: a single label is
- * often all they have, and holding them cost real-recording labeling
- * (docs/results.md, session 8). */
+ * often all they have, and holding them too cost real-recording labeling
+ * (docs/results.md, sessions 7 and 8, also for what the hold still costs a
+ * recording with long gaps). */
 #define SK_HOLD_LABELED 2U
 #define SK_HOLD_ACTIVE  3U
 
