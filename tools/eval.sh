@@ -18,20 +18,28 @@ real_files() { # every real recording of $DATA, one path a line (no spaces in th
 num() { # num FILE KEY -> value of "KEY: value" from a track summary
     sed -n "s/^$2: //p" "$1" | head -n 1
 }
+row_line() { # name "recording" "init": one table row from $E/name.txt
+    hoof=$(num "$E/$1.txt" hoof_error_mean_m); [ -n "$hoof" ] || hoof="-"
+    echo "| $1 | $2 | $3 | $(num "$E/$1.txt" labeling_accuracy) | $(num "$E/$1.txt" labeled_fraction) | $(num "$E/$1.txt" swaps) | $(num "$E/$1.txt" joint_error_mean_m) | $hoof | $(num "$E/$1.txt" lost_events) | $(num "$E/$1.txt" lambda50_mean) | $(num "$E/$1.txt" joint_accel_mean_mps2) |"
+}
+mean_seven() { # SUFFIX: mean joint error of the seven human evaluation rows (name SUFFIX.txt)
+    for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do
+        num "$E/$n$1.txt" joint_error_mean_m
+    done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}'
+}
 row_synth() { # name model motion seconds seed init [extra track args]
     name=$1; model=$2; motion=$3; secs=$4; seed=$5; init=$6; shift 6
     "$S" synth --model "$model" --motion "$motion" --seconds "$secs" --seed "$seed" \
         --out "$E/$name.c3d" --truth "$E/$name.csv" --sidecar "$E/$name.side.json" >/dev/null 2>&1
     "$S" track --model "$model" --init "$init" --in "$E/$name.c3d" --truth "$E/$name.csv" \
         --report "$E/$name.json" "$@" > "$E/$name.txt"
-    hoof=$(num "$E/$name.txt" hoof_error_mean_m); [ -n "$hoof" ] || hoof="-"
-    echo "| $name | $model $motion ${secs}s seed $seed | $init${*:+ $*} | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | $hoof | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
+    row_line "$name" "$model $motion ${secs}s seed $seed" "$init${*:+ $*}"
 }
 row_again() { # source-row-name "recording" init: track an earlier row's recording again with another start
     src=$1; rec=$2; init=$3; name="${src}_$init"
     "$S" track --model human --init "$init" --in "$E/$src.c3d" --truth "$E/$src.csv" \
         --report "$E/$name.json" > "$E/$name.txt"
-    echo "| $name | $rec | $init | $(num "$E/$name.txt" labeling_accuracy) | $(num "$E/$name.txt" labeled_fraction) | $(num "$E/$name.txt" swaps) | $(num "$E/$name.txt" joint_error_mean_m) | - | $(num "$E/$name.txt" lost_events) | $(num "$E/$name.txt" lambda50_mean) | $(num "$E/$name.txt" joint_accel_mean_mps2) |"
+    row_line "$name" "$rec" "$init"
 }
 {
 echo "### Synthetic recordings (generator defaults: 5 % occlusion, 0.5 ghosts/frame, 0.5 mm noise, wobble, coat shift)"
@@ -61,9 +69,9 @@ row_synth sheep_trot sheep trot 60 4005 oracle
 row_synth sheep_graze sheep graze 60 4006 oracle
 echo
 # the human joint-error target over every standing-start evaluation row
-echo "Human standing start (default), mean joint error over the seven evaluation recordings (4001, 4101-4105 mixed 5 min, 4002 walk): $(for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do num "$E/$n.txt" joint_error_mean_m; done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}')."
+echo "Human standing start (default), mean joint error over the seven evaluation recordings (4001, 4101-4105 mixed 5 min, 4002 walk): $(mean_seven "")."
 echo
-echo "Human pose-database start (\`--init posedb\`, build/posedb/human.skdb), the same seven: $(for n in human_mixed_5min human_mixed_5min_4101 human_mixed_5min_4102 human_mixed_5min_4103 human_mixed_5min_4104 human_mixed_5min_4105 human_walk; do num "$E/${n}_posedb.txt" joint_error_mean_m; done | awk '{s+=$1; n++; if ($1 <= 0.02) k++} END {printf "%.4f m, %d of %d within 2 cm", s/n, k, n}')."
+echo "Human pose-database start (\`--init posedb\`, build/posedb/human.skdb), the same seven: $(mean_seven _posedb)."
 echo
 echo "### The update step against --no-update (same recordings)"
 echo
