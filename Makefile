@@ -154,13 +154,18 @@ $(BENCH_PDB): $(BENCH_PDB_DIR)/posedb_%.skdb: $(BUILD)/skeltrack
 #   make tablei   human (170k and 34k poses: synthetic seeds 750-759, the BVH, the
 #                 real recordings of $(DATA) tracked by skeltrack) and sheep
 #                 (k-means-tracked synthetic sheep, seeds 750-752); every test
-#                 frame without its recording's poses within +-2 s.
-#                 Output: $(BUILD)/tablei/{human,sheep}/summary_s*.txt (~15 min here)
+#                 frame without its recording's poses within +-2 s; the fixed
+#                 frames per class, then the paper's sampling (206 poses drawn
+#                 uniformly from the database, SAMPLE=paper).
+#                 Output: $(BUILD)/tablei/{human,sheep}/summary_s*.txt (~25 min here)
 .PHONY: tablei
 tablei: $(BUILD)/skeltrack posedb
 	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/human STRIDE=1 bash tools/tablei.sh human
 	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/human STRIDE=5 bash tools/tablei.sh human
+	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/human STRIDE=1 SAMPLE=paper bash tools/tablei.sh human
+	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/human STRIDE=5 SAMPLE=paper bash tools/tablei.sh human
 	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/sheep STRIDE=1 bash tools/tablei.sh sheep
+	S=$(BUILD)/skeltrack DATA=$(DATA) OUT=$(BUILD)/tablei/sheep STRIDE=1 SAMPLE=paper bash tools/tablei.sh sheep
 
 # make fuzz FUZZ_S=60: every tests/fuzz/fuzz_*.c under libFuzzer (clang), FUZZ_S
 # seconds each; objects, corpora and findings under $(BUILD)/fuzz (tools/fuzz.sh)

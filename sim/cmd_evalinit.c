@@ -436,6 +436,7 @@ int cmd_evalinit(int argc, char **argv)
             pdb_sum.pruned_occupied += g_t.pdb.stats.pruned_occupied;
             pdb_sum.scored += g_t.pdb.stats.scored;
             pdb_sum.refined += g_t.pdb.stats.refined;
+            pdb_sum.twins += g_t.pdb.stats.twins;
         }
         if (show_cand && pdb_buf) {
             /* the start's ICP candidates (0: the winner), each scored against the truth */
@@ -511,10 +512,11 @@ int cmd_evalinit(int argc, char **argv)
                 /* RAM of the start beyond the database: its work area, inside the tracker */
                 printf("posedb_work_bytes: %zu\ntracker_bytes: %zu\n", sizeof g_t.pdb, sizeof g_t);
                 printf("posedb_poses: %u\nposedb_per_start: placements %.0f, pruned_height %.0f, pruned_bound %.0f, "
-                       "pruned_occupied %.0f, scored %.0f, refined %.0f\n", g_t.pdb.db.n_poses,
+                       "pruned_occupied %.0f, scored %.0f, refined %.0f, twins %.1f\n", g_t.pdb.db.n_poses,
                        (double)pdb_sum.placements / n_eval, (double)pdb_sum.pruned_height / n_eval,
                        (double)pdb_sum.pruned_bound / n_eval, (double)pdb_sum.pruned_occupied / n_eval,
-                       (double)pdb_sum.scored / n_eval, (double)pdb_sum.refined / n_eval);
+                       (double)pdb_sum.scored / n_eval, (double)pdb_sum.refined / n_eval,
+                       (double)pdb_sum.twins / n_eval);
             }
             printf("time_ms_median: %.3f\ntime_ms_max: %.3f\n", med, mx);
         }

@@ -24,6 +24,13 @@
 #         recording only (test pose included): frames_s*.txt.own
 #   WINDOW [1] eval-init --window: candidates tracked over this many frames (paper IV-A)
 #   EXCL [2] seconds either side of a test frame left out of its recording
+#   DBREAL [1] 0: leave the tracked real recordings out of the database (synthetic
+#         motion and the BVH only); their frames are still test frames
+#   SAMPLE [strata] which test frames: `strata` = the fixed frames below, per class;
+#         `paper` = the paper's "103 arbitrary chosen initial frames out of the 170 000":
+#         NSAMPLE [206] poses drawn uniformly without replacement from the whole
+#         stride-1 database (Park-Miller generator, SAMPLE_SEED [1]), each evaluated at
+#         its recording's frame nearest the pose's time; output *_paper.txt
 #   TRUTH [best] real recordings: `tpose` = tracked from the standing start (track --init
 #         tpose); `best` = tracked twice, from the standing start and from the
 #         pose-database start with the default database TRUTH_DB [build/posedb/human.skdb,
@@ -48,6 +55,11 @@ EXCL=${EXCL:-2}
 TRUTH=${TRUTH:-best}
 PARTS=${PARTS:-synthetic bvh real}
 WINDOW=${WINDOW:-1}
+DBREAL=${DBREAL:-1}
+SAMPLE=${SAMPLE:-strata}
+NSAMPLE=${NSAMPLE:-206}
+SAMPLE_SEED=${SAMPLE_SEED:-1}
+case "$SAMPLE" in strata|paper) ;; *) echo "tools/tablei.sh: SAMPLE is strata or paper" >&2; exit 2 ;; esac
 TRUTH_DB=${TRUTH_DB:-$(dirname "$S")/posedb/human.skdb}
 case "$MODEL" in
 human) SEEDS=${SEEDS:-750-759}; SECONDS_=${SEC:-20}
@@ -78,6 +90,7 @@ for m in $MOTIONS; do for sd in $SEEDL; do
 done; done
 SRC_ARGS=()
 REAL=()
+declare -A REALP
 if [ "$MODEL" = human ]; then
     BVH=$DATA/bvh/131_01.bvh
     if [ -f "$BVH" ]; then
@@ -104,8 +117,9 @@ if [ "$MODEL" = human ]; then
         [ -s "$OUT/rec/real_$n.$st.joints.csv" ] || continue
         cp "$OUT/rec/real_$n.$st.joints.csv" "$j"
         echo "$n $st lambda50_mean tpose $lt posedb $lp" >>"$OUT/truth_choice.txt"
-        SRC_ARGS+=(--from-joints "$j")
+        [ "$DBREAL" = 1 ] && SRC_ARGS+=(--from-joints "$j")
         REAL+=("$f")
+        REALP[$n]=$f
     done
 else
     for m in $MOTIONS; do for sd in $SEEDL; do
@@ -120,13 +134,19 @@ fi
 DB=$OUT/db_s$STRIDE.skdb
 SYN=(--from-synth "$(tr ' ' ',' <<<"$MOTIONS")" --seeds "$SEEDS" --seconds "$SECONDS_")
 [ "$MODEL" = sheep ] && SYN=()
-"$S" posedb build --model "$MODEL" --thin 0 --stride "$STRIDE" "${SYN[@]}" "${SRC_ARGS[@]}" \
-    --index "$DB.csv" --out "$DB" --quiet
+build_db() { # stride
+    "$S" posedb build --model "$MODEL" --thin 0 --stride "$1" "${SYN[@]}" "${SRC_ARGS[@]}" \
+        --index "$OUT/db_s$1.skdb.csv" --out "$OUT/db_s$1.skdb" --quiet
+}
+build_db "$STRIDE"
+# the paper's sampling draws from the whole (stride-1) database whatever STRIDE is
+[ "$SAMPLE" = paper ] && [ "$STRIDE" != 1 ] && build_db 1
 NPOSES=$(($(wc -l <"$DB.csv") - 1))
 t_db=$(date +%s)
 
 # ---- test frames ----------------------------------------------------------
-FR=$OUT/frames_s$STRIDE.txt
+SUF=; [ "$SAMPLE" = paper ] && SUF=_paper
+FR=$OUT/frames_s$STRIDE$SUF.txt
 : >"$FR"
 : >"$FR.own"
 evalf() { # class name rec truth source frames [up axis]
@@ -137,6 +157,35 @@ evalf() { # class name rec truth source frames [up axis]
             for (i = 1; i < NF; i++) { if ($i == "err") e = $(i+1); if ($i == "ms") ms = $(i+1) }
             print c, n, $2, e, ms }' >>"$FR"
 }
+nearest_frame() { # csv t_s: the frame (column 1) of the row whose time_s is nearest t_s
+    awk -F, -v t="$2" 'NR > 1 { d = $2 - t; if (d < 0) d = -d; if (!f || d < b) { b = d; r = $1; f = 1 } }
+        END { if (f) print r }' "$1"
+}
+if [ "$SAMPLE" = paper ]; then
+    # NSAMPLE distinct poses, uniform over the stride-1 index; Park-Miller products
+    # stay below 2^53, so the draw is exact and the same under any awk
+    awk -F, -v n="$NSAMPLE" -v x="$SAMPLE_SEED" 'BEGIN { N = 0 } NR > 1 { src[N] = $2; t[N] = $3; N++ }
+        END { if (n > N) n = N; x = x % 2147483647; if (x < 1) x = 1
+              for (k = 0; k < n;) { x = (x * 16807) % 2147483647; i = int(x / 2147483647 * N)
+                  if (!(i in u)) { u[i] = 1; print src[i], t[i]; k++ } } }' "$OUT/db_s1.skdb.csv" |
+        sort -k1,1 -k2,2g >"$OUT/sample.txt"
+    while read -r src; do
+        ts=$(awk -v s="$src" '$1 == s { print $2 }' "$OUT/sample.txt")
+        case "$src" in
+        synth:*) IFS=: read -r _ m sd <<<"$src"; c=synthetic; n="$m:$sd"; rec=$OUT/rec/synth_${m}_$sd.c3d
+                 tr_=$OUT/rec/synth_${m}_$sd.csv; up=z ;;
+        bvh:*) c=bvh; n=131_01; rec=$OUT/rec/bvh.c3d; tr_=$OUT/rec/bvh.csv; up=z ;;
+        joints:synth_*) c=synthetic; n=${src#joints:synth_}; n=${n%.joints.csv}; rec=$OUT/rec/synth_$n.c3d
+                  tr_=$OUT/rec/synth_$n.csv; up=z ;;  # sheep: tracked poses, synthetic truth
+        joints:*) c=real; n=${src#joints:real_}; n=${n%.joints.csv}; rec=${REALP[$n]:-}
+                  tr_=$OUT/rec/real_$n.joints.csv; up=auto ;;
+        *) continue ;;
+        esac
+        [ -n "$rec" ] || continue
+        fl=$(for t in $ts; do nearest_frame "$tr_" "$t"; done | paste -sd,)
+        evalf "$c" "$n" "$rec" "$tr_" "$src" "$fl" "$up"
+    done < <(cut -d' ' -f1 "$OUT/sample.txt" | uniq)
+else
 for m in $MOTIONS; do for sd in $SEEDL; do
     r=$OUT/rec/synth_${m}_$sd
     nfr=$(($(wc -l <"$r.csv") - 1))
@@ -175,11 +224,13 @@ if [ "$MODEL" = human ]; then
         fi
     done
 fi
+fi
 t_end=$(date +%s)
 
 # ---- the table ------------------------------------------------------------
 {
     echo "Table I protocol, model $MODEL: database $NPOSES poses (stride $STRIDE, $(basename "$DB")),"
+    [ "$SAMPLE" = paper ] && echo "test frames: $NSAMPLE poses drawn uniformly from the stride-1 database (seed $SAMPLE_SEED; $OUT/sample.txt)."
     echo "poses of the test frame's recording within +-$EXCL s excluded; seeds $SEEDS, $SECONDS_ s synthetic recordings."
     [ "$MODEL" = human ] && echo "Real recordings: truth = track ($TRUTH; choices in truth_choice.txt)."
     echo "Built in $((t_db - t_start)) s, evaluated in $((t_end - t_db)) s ($(date -u +%F), $(nproc) cores)."
@@ -198,5 +249,5 @@ t_end=$(date +%s)
             END { printf "diagnostic, real frames with a database of their own recording only (test pose included):\n"
                   printf "  %d frames, %.2f%% within 5 cm, %.2f%% within 10 cm (frames_s*.txt.own)\n", n, 100*a/n, 100*d/n }' "$FR.own"
     fi
-} | tee "$OUT/summary_s$STRIDE.txt"
+} | tee "$OUT/summary_s$STRIDE$SUF.txt"
 rm -f "$OUT/.ms"

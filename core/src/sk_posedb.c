@@ -402,6 +402,7 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_H_MIN 0.70f           /* plausible subject heights, times the model's */
 #define PDB_H_MAX 1.35f
 #define PDB_EXT_RATIO 0.97f       /* marker extent of a cloud / bone extent of its pose */
+#define PDB_NEAR_M 0.25f          /* a point with no other within this (x length scale) is isolated */
 #define PDB_ANISO 2.0f            /* eigenvalue ratio under which an axis is ambiguous */
 #define PDB_SEED_STRIDE 16U       /* the seeding pass takes every 16th pose */
 #define PDB_ICP_ITERS 6U
@@ -420,6 +421,10 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_TURN_DEV 0.25f        /* rad^2 (one limb 30 deg off) less implausible a turned winner must be */
 #define PDB_OPPOSITE 4U           /* ICP candidates reserved for the opposite heading */
 #define PDB_LOCAL 32U             /* hypotheses refined by the local search */
+#define PDB_TWIN_YAW 0.05f        /* twins (hyp_twin): heading within, rad */
+#define PDB_TWIN_SCALE 0.01f      /* height within, times the model's */
+#define PDB_TWIN_ROOT_M 0.02f     /* root within, m (times the length scale) */
+#define PDB_TWIN_DEV2 0.01f       /* database poses within, rad^2 (pose_dev2) */
 #define PDB_LOCAL_LEVELS 4U       /* step halvings of the local search */
 #define PDB_LOCAL_ITERS 4U        /* sweeps per step size */
 #define PDB_LEN_REF_M 0.70f       /* the metric constants are for a body of at least this extent */
@@ -497,6 +502,48 @@ static void axis_of(float cxx, float cxy, float cyy, float *axis, float *ratio)
     }
 }
 
+/* Point j of w->pts has another point within PDB_NEAR_M (times the length
+ * scale). */
+static bool has_neighbour(const sk_posedb_work_t *w, uint32_t n, uint32_t j)
+{
+    float r = PDB_NEAR_M * w->len_scale;
+    float r2 = r * r;
+    bool near = false;
+    uint32_t k;
+    for (k = 0U; (k < n) && !near; k++) {
+        near = (k != j) && (sk_vec3_norm2(sk_vec3_sub(w->pts[k], w->pts[j])) < r2);
+    }
+    return near;
+}
+
+/* Floor and top of the first n points of w->pts; an isolated point is not
+ * the floor (unless every point is isolated). A lone point below the feet is
+ * a ghost, typically a floor reflection under a subject in the air: the
+ * markers of a foot have neighbours within a hand's breadth, and one such
+ * ghost under a jump's apex made the extent, hence the start's height, 25 %
+ * too large (synthetic jump 758, frame 409: 2.24 m for 1.80 m with the test
+ * pose itself as the only database pose). The top keeps every point: sparse
+ * sets end in lone markers there (two pelvis markers 28 cm apart on a
+ * lower-body set, a box on an arm-only one). */
+static void cloud_extent(const sk_posedb_work_t *w, uint32_t n, pdb_cloud_t *c)
+{
+    uint32_t pass;
+    uint32_t j;
+    c->floor_z = 1.0e9f;
+    c->top_z = -1.0e9f;
+    for (j = 0U; j < n; j++) {
+        c->top_z = (w->pts[j].z > c->top_z) ? w->pts[j].z : c->top_z;
+    }
+    for (pass = 0U; (pass < 2U) && !(c->floor_z <= c->top_z); pass++) {
+        for (j = 0U; j < n; j++) {
+            float z = w->pts[j].z;
+            if ((z < c->floor_z) && ((pass == 1U) || has_neighbour(w, n, j))) {
+                c->floor_z = z;
+            }
+        }
+    }
+}
+
 /* Valid points into w->pts (extremities first, centroid removed); cloud statistics. */
 static uint32_t cloud_prepare(sk_tracker_t *t, pdb_cloud_t *c)
 {
@@ -509,18 +556,15 @@ static uint32_t cloud_prepare(sk_tracker_t *t, pdb_cloud_t *c)
     uint32_t n = 0U;
     uint32_t j;
     uint32_t k;
-    c->floor_z = 1.0e9f;
-    c->top_z = -1.0e9f;
     for (j = 0U; (j < t->n_valid) && (j < SK_MAX_OBS); j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
             sk_vec3_t z = t->obs[j];
             w->pts[n] = z;
             sum = sk_vec3_add(sum, z);
-            c->floor_z = (z.z < c->floor_z) ? z.z : c->floor_z;
-            c->top_z = (z.z > c->top_z) ? z.z : c->top_z;
             n++;
         }
     }
+    cloud_extent(w, n, c);
     c->c = (n > 0U) ? sk_vec3_scale(sum, 1.0f / (float)n) : sum;
     for (j = 0U; j < n; j++) {
         sk_vec3_t v = sk_vec3_sub(w->pts[j], c->c);
@@ -803,6 +847,45 @@ static uint32_t placement_score(sk_tracker_t *t, const pdb_cloud_t *c, float k, 
     return r;
 }
 
+/* Summed squared rotation angle (rad^2) of the local rotations of b against
+ * a, the root's excluded (heading and tilt are the placement's). */
+static float pose_dev2(const sk_model_t *m, const sk_pose_t *a, const sk_pose_t *b)
+{
+    float d = 0.0f;
+    uint32_t s;
+    for (s = 1U; s < m->n_segments; s++) {
+        d += sk_vec3_norm2(sk_quat_to_rotvec(sk_quat_mul(b->q[s], sk_quat_conj(a->q[s]))));
+    }
+    return d;
+}
+
+/* Placements a and b alike: heading, height and root (the first test of a twin). */
+static bool place_alike(const sk_tracker_t *t, const sk_posedb_hyp_t *a, const sk_posedb_hyp_t *b)
+{
+    return (fabsf(wrap_pi(a->yaw_rad - b->yaw_rad)) < PDB_TWIN_YAW) &&
+           (fabsf(a->height_m - b->height_m) < (PDB_TWIN_SCALE * t->model_ref->height_m)) &&
+           (sk_vec3_norm(sk_vec3_sub(a->root_m, b->root_m)) < (PDB_TWIN_ROOT_M * pdb_len(&t->pdb)));
+}
+
+/* The heap entry that is a twin of hy (hyp_twin), hy's pose being the one
+ * decoded in t->iw.pose; n_hyp when there is none. Decodes candidates into
+ * the scratch pose t->iw.best_pose. */
+static uint32_t heap_twin(sk_tracker_t *t, const sk_posedb_hyp_t *hy)
+{
+    const sk_posedb_work_t *w = &t->pdb;
+    uint32_t j;
+    uint32_t r = w->n_hyp;
+    for (j = 0U; (j < w->n_hyp) && (r == w->n_hyp); j++) {
+        if (place_alike(t, &w->hyp[j], hy) &&
+            ((w->hyp[j].pose == hy->pose) ||
+             ((sk_posedb_get(&w->db, w->hyp[j].pose, t->model_ref, &t->iw.best_pose) == SK_OK) &&
+              (pose_dev2(t->model_ref, &t->iw.pose, &t->iw.best_pose) < PDB_TWIN_DEV2)))) {
+            r = j;
+        }
+    }
+    return r;
+}
+
 /* Score one placement and keep it when it is among the best. */
 static void offer_placement(sk_tracker_t *t, const pdb_cloud_t *c, uint32_t pose_i, float k, float yaw, sk_vec3_t root)
 {
@@ -819,12 +902,24 @@ static void offer_placement(sk_tracker_t *t, const pdb_cloud_t *c, uint32_t pose
         w->stats.scored++;
         if (!(score < bound)) {
             sk_posedb_hyp_t hy;
+            uint32_t tw;
             hy.pose = pose_i;
             hy.yaw_rad = yaw;
             hy.height_m = k * t->model_ref->height_m;
             hy.score = score;
             hy.root_m = root;
-            heap_offer(w, &hy);
+            tw = heap_twin(t, &hy);
+            if (tw >= w->n_hyp) {
+                heap_offer(w, &hy);
+            } else {
+                /* one place per body: the better twin keeps it (better is
+                 * less worse, so it sinks from the heap's root side) */
+                w->stats.twins++;
+                if (hyp_worse(&w->hyp[tw], &hy)) {
+                    w->hyp[tw] = hy;
+                    heap_down(w->hyp, w->n_hyp, tw);
+                }
+            }
         }
     }
 }
@@ -980,18 +1075,6 @@ static void hyp_sort(sk_posedb_hyp_t *h, uint32_t n)
         }
         h[k] = v;
     }
-}
-
-/* Summed squared rotation angle (rad^2) of the local rotations of b against
- * a, the root's excluded (heading and tilt are the placement's). */
-static float pose_dev2(const sk_model_t *m, const sk_pose_t *a, const sk_pose_t *b)
-{
-    float d = 0.0f;
-    uint32_t s;
-    for (s = 1U; s < m->n_segments; s++) {
-        d += sk_vec3_norm2(sk_quat_to_rotvec(sk_quat_mul(b->q[s], sk_quat_conj(a->q[s]))));
-    }
-    return d;
 }
 
 /* ICP fit of t->model at *pose to the valid points (as the standing start); returns the fit score. */
@@ -1334,6 +1417,48 @@ static void diversify(sk_posedb_hyp_t *h, uint32_t n_hyp)
     }
 }
 
+/* Hypotheses a and b place the same body the same way: heading, height and
+ * root alike and the two database poses alike (pose_dev2). A periodic motion
+ * repeats its poses exactly (a jump every 2.6 s, the same stance in every
+ * seed), and such twins, refined alike, would take several of the
+ * SK_POSEDB_REFINE ICP places for one fit. Decodes into the two scratch
+ * poses t->iw.pose and t->iw.best_pose (free until pdb_refine). */
+static bool hyp_twin(sk_tracker_t *t, const sk_posedb_hyp_t *a, const sk_posedb_hyp_t *b)
+{
+    const sk_model_t *ref = t->model_ref;
+    return place_alike(t, a, b) && ((a->pose == b->pose) ||
+                                    ((sk_posedb_get(&t->pdb.db, a->pose, ref, &t->iw.pose) == SK_OK) &&
+                                     (sk_posedb_get(&t->pdb.db, b->pose, ref, &t->iw.best_pose) == SK_OK) &&
+                                     (pose_dev2(ref, &t->iw.pose, &t->iw.best_pose) < PDB_TWIN_DEV2)));
+}
+
+/* Twins among the first n hypotheses, sorted best first, leave the heap:
+ * the first of each stays, the rest of the heap closes up. The heap keeps
+ * one of each twin placement (offer_placement); this is for the locally
+ * refined ones, which can converge onto one another. */
+static void drop_twins(sk_tracker_t *t, uint32_t n)
+{
+    sk_posedb_work_t *w = &t->pdb;
+    uint32_t kept = 0U;
+    uint32_t k;
+    uint32_t j;
+    for (k = 0U; k < n; k++) {
+        bool twin = false;
+        for (j = 0U; (j < kept) && !twin; j++) {
+            twin = hyp_twin(t, &w->hyp[j], &w->hyp[k]);
+        }
+        if (!twin) {
+            w->hyp[kept] = w->hyp[k];
+            kept++;
+        }
+    }
+    w->stats.twins += n - kept;
+    for (k = n; k < w->n_hyp; k++) {
+        w->hyp[kept + (k - n)] = w->hyp[k];
+    }
+    w->n_hyp -= n - kept;
+}
+
 /* An empty hypothesis heap. */
 static void search_reset(sk_posedb_work_t *w)
 {
@@ -1378,7 +1503,9 @@ static sk_status_t pdb_search(sk_tracker_t *t, pdb_cloud_t *c)
         hyp_local(t, c, &w->hyp[k]);
     }
     if (st == SK_OK) {
-        hyp_sort(w->hyp, (w->n_hyp < PDB_LOCAL) ? w->n_hyp : PDB_LOCAL);
+        uint32_t n_loc = (w->n_hyp < PDB_LOCAL) ? w->n_hyp : PDB_LOCAL;
+        hyp_sort(w->hyp, n_loc);
+        drop_twins(t, n_loc);
         diversify(t->pdb.hyp, t->pdb.n_hyp);
     }
     return st;

@@ -6,7 +6,9 @@
  * their quantization; and the pose-database start (SK_INIT_POSEDB through
  * sk_tracker_step) recovers a pose of the database from a marker cloud of
  * it, at any heading, place and subject height, and a pose near one of the
- * database within the tolerance of Table I's best bin.
+ * database within the tolerance of Table I's best bin; a database holding
+ * every pose three times gives distinct ICP candidates (twins), and a lone
+ * ghost under a subject in the air does not set the cloud's floor.
  *
  * Tolerances: quaternion components 1/32767 (one LSB) after renormalization
  * -> angle error <= 1e-3 rad; root height one LSB of 1/16384 heights.
@@ -452,6 +454,90 @@ static void test_window(void **state)
     assert_int_equal(sk_tracker_init(&T, &prm, m), SK_E_ARG);
 }
 
+/* Twins: a database holding every pose three times (a periodic motion
+ * repeats its poses exactly) must not spend several ICP places on one fit:
+ * no two candidates are the same database pose at the same heading. */
+#define N_TWIN_BASE 21U
+static void build_db_thrice(void)
+{
+    const sk_model_t *m = sk_model_human();
+    size_t rb = SK_POSEDB_RECORD_BYTES(m->n_segments);
+    uint32_t i;
+    for (i = 0; i < 3U * N_TWIN_BASE; i++) {
+        sk_pose_t p;
+        family_pose(m, i % N_TWIN_BASE, &p);
+        assert_int_equal(sk_posedb_record_write(&DB[SK_POSEDB_HEADER_BYTES + i * rb], rb, m, &p), SK_OK);
+    }
+    DB_LEN = SK_POSEDB_HEADER_BYTES + 3U * N_TWIN_BASE * rb;
+    assert_int_equal(sk_posedb_header_write(DB, m, 3U * N_TWIN_BASE, 0.05f,
+                                            sk_posedb_crc32(0U, &DB[SK_POSEDB_HEADER_BYTES], 3U * N_TWIN_BASE * rb)),
+                     SK_OK);
+}
+
+static void test_twins(void **state)
+{
+    sk_pose_t p;
+    float e;
+    uint32_t a, b;
+    (void)state;
+    build_db_thrice();
+    family_pose(sk_model_human(), 13U, &p);
+    e = start_error(&p, 1.7f, 1.1f, 0.4f, -0.3f);
+    assert_true(e <= 0.025f);
+    assert_int_equal(T.pdb.stats.best_pose % N_TWIN_BASE, 13U);
+    assert_true(T.pdb.n_cand >= 2U);
+    for (a = 0; a < T.pdb.n_cand; a++) {
+        for (b = a + 1U; b < T.pdb.n_cand; b++) {
+            float dy = sk_posedb_heading(T.pdb.cand_pose[a].q[0]) - sk_posedb_heading(T.pdb.cand_pose[b].q[0]);
+            dy = fabsf(atan2f(sinf(dy), cosf(dy)));
+            if ((T.pdb.cand_rec[a] % N_TWIN_BASE) == (T.pdb.cand_rec[b] % N_TWIN_BASE)) {
+                if (dy < 0.05f) print_error("candidates %u and %u: records %u and %u, one pose\n", a, b,
+                                            T.pdb.cand_rec[a], T.pdb.cand_rec[b]);
+                assert_true(dy >= 0.05f);
+            }
+        }
+    }
+    assert_true(T.pdb.stats.twins > 0U);
+}
+
+/* A subject in the air over a floor reflection: the lone ghost under the
+ * feet is not the cloud's floor, so the start's height and pose hold
+ * (with the ghost as the floor the extent, and the height, were ~23 % too
+ * large and the height check of start_error failed). */
+static void test_floor_ghost(void **state)
+{
+    sk_pose_t p;
+    sk_model_t scaled;
+    sk_vec3_t jt[SK_MAX_JOINTS];
+    sk_frame_t fr;
+    float e = 0.0f;
+    uint32_t j;
+    const float lift = 0.40f;
+    const float h = 1.75f;
+    (void)state;
+    build_db();
+    family_pose(sk_model_human(), 22U, &p);
+    fr.n_obs = make_cloud(&p, h, -0.7f, 0.5f, 0.2f, &scaled, jt);
+    for (j = 0; j < fr.n_obs; j++) XYZ[3 * j + 2] += lift;
+    for (j = 0; j < SK_MAX_JOINTS; j++) jt[j].z += lift;
+    XYZ[3 * fr.n_obs] = 0.55f;
+    XYZ[3 * fr.n_obs + 1] = 0.25f;
+    XYZ[3 * fr.n_obs + 2] = 0.003f;
+    fr.n_obs++;
+    fr.xyz = XYZ;
+    fr.t_us = 1000;
+    posedb_tracker(1);
+    assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
+    assert_true(R.pose_valid);
+    for (j = 0; j < R.n_joints; j++) e += sk_vec3_dist(jt[j], R.joints_m[j]);
+    e /= (float)R.n_joints;
+    if (fabsf(T.model.height_m - h) >= 0.05f * h || e > 0.025f)
+        print_error("airborne start: height %.3f m (truth %.2f), mean joint error %.3f m\n", (double)T.model.height_m,
+                    (double)h, (double)e);
+    assert_true(fabsf(T.model.height_m - h) < 0.05f * h);
+    assert_true(e <= 0.025f);
+}
+
 static void test_declines(void **state)
 {
     sk_pose_t p;
@@ -538,6 +624,8 @@ int main(void)
         cmocka_unit_test(test_recover_own_pose),
         cmocka_unit_test(test_recover_near_pose),
         cmocka_unit_test(test_window),
+        cmocka_unit_test(test_twins),
+        cmocka_unit_test(test_floor_ghost),
         cmocka_unit_test(test_declines),
         cmocka_unit_test(test_setter),
     };
