@@ -96,7 +96,7 @@ test: tests-build
 check: cmocka
 	@BUILD="$(BUILD)" CC="$(CC)" DATA="$(DATA)" MAKE="$(MAKE)" bash tools/check.sh $(CHECK_GATES)
 
-demo: all
+demo: all posedb
 	@BUILD=$(BUILD) sh tools/demo.sh
 
 eval: all posedb
