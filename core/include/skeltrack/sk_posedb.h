@@ -75,7 +75,8 @@ typedef struct {
     uint32_t pruned_occupied; /* rejected: too few segments get a point (paper IV-A) */
     uint32_t scored;       /* fully scored placements */
     uint32_t refined;      /* ICP fits of the best hypotheses */
-    uint32_t twins;        /* refined hypotheses dropped as twins of a better one */
+    uint32_t twins;        /* placements and refined hypotheses dropped as twins of a
+                              better one (the same body placed alike) */
     uint32_t limbs_swapped;/* limb chains taken from other database poses */
     uint32_t points;       /* valid points of the frame used */
     float best_rms_m;      /* fit RMS of the chosen hypothesis */
