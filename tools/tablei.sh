@@ -186,6 +186,7 @@ if [ "$SAMPLE" = paper ]; then
         evalf "$c" "$n" "$rec" "$tr_" "$src" "$fl" "$up"
     done < <(cut -d' ' -f1 "$OUT/sample.txt" | uniq)
 else
+# ---- the fixed frames (SAMPLE=strata) ----
 for m in $MOTIONS; do for sd in $SEEDL; do
     r=$OUT/rec/synth_${m}_$sd
     nfr=$(($(wc -l <"$r.csv") - 1))
@@ -224,7 +225,7 @@ if [ "$MODEL" = human ]; then
         fi
     done
 fi
-fi
+fi # SAMPLE
 t_end=$(date +%s)
 
 # ---- the table ------------------------------------------------------------
