@@ -502,8 +502,8 @@ static void test_twins(void **state)
 
 /* A subject in the air over a floor reflection: the lone ghost under the
  * feet is not the cloud's floor, so the start's height and pose hold
- * (with the ghost as the floor the extent, and the height, were ~23 % too
- * large and the height check of start_error failed). */
+ * (with the ghost as the floor the extent, and the height, came out 21 %
+ * too large: 2.13 m for 1.75 m). */
 static void test_floor_ghost(void **state)
 {
     sk_pose_t p;
