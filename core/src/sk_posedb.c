@@ -527,19 +527,20 @@ static bool has_neighbour(const sk_posedb_work_t *w, uint32_t n, uint32_t j)
  * lower-body set, a box on an arm-only one). */
 static void cloud_extent(const sk_posedb_work_t *w, uint32_t n, pdb_cloud_t *c)
 {
-    uint32_t pass;
     uint32_t j;
     c->floor_z = 1.0e9f;
     c->top_z = -1.0e9f;
     for (j = 0U; j < n; j++) {
-        c->top_z = (w->pts[j].z > c->top_z) ? w->pts[j].z : c->top_z;
+        float z = w->pts[j].z;
+        c->top_z = (z > c->top_z) ? z : c->top_z;
+        if ((z < c->floor_z) && has_neighbour(w, n, j)) {
+            c->floor_z = z;
+        }
     }
-    for (pass = 0U; (pass < 2U) && !(c->floor_z <= c->top_z); pass++) {
+    if (!(c->floor_z <= c->top_z)) {
+        /* every point isolated: the lowest of all */
         for (j = 0U; j < n; j++) {
-            float z = w->pts[j].z;
-            if ((z < c->floor_z) && ((pass == 1U) || has_neighbour(w, n, j))) {
-                c->floor_z = z;
-            }
+            c->floor_z = (w->pts[j].z < c->floor_z) ? w->pts[j].z : c->floor_z;
         }
     }
 }
@@ -867,19 +868,30 @@ static bool place_alike(const sk_tracker_t *t, const sk_posedb_hyp_t *a, const s
            (sk_vec3_norm(sk_vec3_sub(a->root_m, b->root_m)) < (PDB_TWIN_ROOT_M * pdb_len(&t->pdb)));
 }
 
-/* The heap entry that is a twin of hy (hyp_twin), hy's pose being the one
- * decoded in t->iw.pose; n_hyp when there is none. Decodes candidates into
- * the scratch pose t->iw.best_pose. */
+/* Hypotheses a and b place the same body the same way: heading, height and
+ * root alike and the two database poses alike (pose_dev2). A periodic motion
+ * repeats its poses exactly (a jump every 2.6 s, the same stance in every
+ * seed), and such twins, refined alike, would take several of the
+ * SK_POSEDB_REFINE ICP places for one fit. Decodes a into t->iw.pose and b
+ * into t->iw.best_pose, scratch until pdb_refine (while poses are ranked,
+ * t->iw.pose holds the one being placed, so a is that one: heap_twin). */
+static bool hyp_twin(sk_tracker_t *t, const sk_posedb_hyp_t *a, const sk_posedb_hyp_t *b)
+{
+    const sk_model_t *ref = t->model_ref;
+    return place_alike(t, a, b) && ((a->pose == b->pose) ||
+                                    ((sk_posedb_get(&t->pdb.db, a->pose, ref, &t->iw.pose) == SK_OK) &&
+                                     (sk_posedb_get(&t->pdb.db, b->pose, ref, &t->iw.best_pose) == SK_OK) &&
+                                     (pose_dev2(ref, &t->iw.pose, &t->iw.best_pose) < PDB_TWIN_DEV2)));
+}
+
+/* The heap entry that is a twin of hy (hyp_twin); n_hyp when there is none. */
 static uint32_t heap_twin(sk_tracker_t *t, const sk_posedb_hyp_t *hy)
 {
     const sk_posedb_work_t *w = &t->pdb;
     uint32_t j;
     uint32_t r = w->n_hyp;
     for (j = 0U; (j < w->n_hyp) && (r == w->n_hyp); j++) {
-        if (place_alike(t, &w->hyp[j], hy) &&
-            ((w->hyp[j].pose == hy->pose) ||
-             ((sk_posedb_get(&w->db, w->hyp[j].pose, t->model_ref, &t->iw.best_pose) == SK_OK) &&
-              (pose_dev2(t->model_ref, &t->iw.pose, &t->iw.best_pose) < PDB_TWIN_DEV2)))) {
+        if (hyp_twin(t, hy, &w->hyp[j])) {
             r = j;
         }
     }
@@ -1415,21 +1427,6 @@ static void diversify(sk_posedb_hyp_t *h, uint32_t n_hyp)
             }
         }
     }
-}
-
-/* Hypotheses a and b place the same body the same way: heading, height and
- * root alike and the two database poses alike (pose_dev2). A periodic motion
- * repeats its poses exactly (a jump every 2.6 s, the same stance in every
- * seed), and such twins, refined alike, would take several of the
- * SK_POSEDB_REFINE ICP places for one fit. Decodes into the two scratch
- * poses t->iw.pose and t->iw.best_pose (free until pdb_refine). */
-static bool hyp_twin(sk_tracker_t *t, const sk_posedb_hyp_t *a, const sk_posedb_hyp_t *b)
-{
-    const sk_model_t *ref = t->model_ref;
-    return place_alike(t, a, b) && ((a->pose == b->pose) ||
-                                    ((sk_posedb_get(&t->pdb.db, a->pose, ref, &t->iw.pose) == SK_OK) &&
-                                     (sk_posedb_get(&t->pdb.db, b->pose, ref, &t->iw.best_pose) == SK_OK) &&
-                                     (pose_dev2(ref, &t->iw.pose, &t->iw.best_pose) < PDB_TWIN_DEV2)));
 }
 
 /* Twins among the first n hypotheses, sorted best first, leave the heap:
