@@ -26,6 +26,8 @@ static void usage(FILE *f)
             "  --noise-mm X      measurement noise sigma per axis (0.5)\n"
             "  --wobble-mm X     soft-tissue wobble amplitude, average segment (4)\n"
             "  --shift-mm X      largest slow marker shift on the coat (20)\n"
+            "  --girth F         the subject's build: markers F segment radii off the bone, a\n"
+            "                    stockier (F > 1) or slimmer subject than the model (1)\n"
             "  --occlusion F     fraction of occluded marker samples (0.05)\n"
             "  --ghosts G        mean ghost points per frame (0.5)\n"
             "  --merge-mm X      markers closer than this are reported as one (5; 0 off)\n"
@@ -43,7 +45,7 @@ static int takes_value(const char *a)
     static const char *const valued[] = {"--model",  "--motion",   "--motion-bvh", "--out",      "--truth",
                                          "--truth-pose", "--sidecar", "--picture",   "--seconds",  "--rate",
                                          "--seed",   "--height",   "--markers",    "--noise-mm", "--wobble-mm",
-                                         "--shift-mm", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
+                                         "--shift-mm", "--girth", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
     size_t k;
     for (k = 0; k < sizeof valued / sizeof valued[0]; k++) {
         if (strcmp(a, valued[k]) == 0) {
@@ -157,6 +159,8 @@ int cmd_synth(int argc, char **argv)
                 p.noise_mm = d;
             } else if (strcmp(a, "--wobble-mm") == 0) {
                 p.wobble_mm = d;
+            } else if (strcmp(a, "--girth") == 0) {
+                p.girth = d;
             } else if (strcmp(a, "--shift-mm") == 0) {
                 p.shift_mm = d;
             } else if (strcmp(a, "--occlusion") == 0) {

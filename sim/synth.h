@@ -38,6 +38,7 @@ typedef struct {
     int n_markers;                  /* (<0: default) */
     double noise_mm;                /* measurement noise sigma per axis */
     double wobble_mm;               /* soft-tissue wobble amplitude (average segment) */
+    double girth;                   /* the subject's build: markers this many segment radii off the bone */
     double shift_mm;                /* max slow shift of a marker on the coat */
     double occlusion;               /* target fraction of occluded marker samples */
     double ghosts;                  /* mean ghost points per frame */

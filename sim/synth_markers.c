@@ -175,7 +175,7 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
                     }
                 }
             }
-            rad = (double)sg->radius_m * synth_rng_range(&g, 0.9, 1.1);
+            rad = (double)sg->radius_m * out->params.girth * synth_rng_range(&g, 0.9, 1.1);
             mk->segment = (int)s;
             mk->normal = nrm;
             mk->local_m = sk_vec3_add(sk_vec3_scale(d, (float)(t * L)), sk_vec3_scale(nrm, (float)rad));

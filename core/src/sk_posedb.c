@@ -431,6 +431,22 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_MIN_EXTENT_M 0.05f    /* smallest vertical extent of a cloud */
 #define PDB_SIG_FLOOR_M 0.01f     /* smallest sigma of the likelihood */
 #define PDB_HUBER_M 0.03f         /* Huber width of the ICP */
+#define PDB_GIRTH_ALT 1.2f        /* the stockier build tried second, times the model's radii */
+#define PDB_GIRTH_GAIN 0.8f       /* its fit RMS must be below this times the model build's */
+
+/* The model at height_m with the search's build: every skin radius times
+ * w->girth (pdb_builds). */
+static sk_status_t pdb_model(const sk_tracker_t *t, float height_m, sk_model_t *out)
+{
+    sk_status_t st = sk_model_scale(t->model_ref, height_m, out);
+    if (st == SK_OK) {
+        uint32_t s;
+        for (s = 0U; (s < out->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+            out->seg[s].radius_m *= t->pdb.girth;
+        }
+    }
+    return st;
+}
 
 /* Length scale of the start [skeltrack]: the largest extent of the
  * model's rest pose (a biped's stature, a quadruped's length) over
@@ -639,7 +655,7 @@ static void pose_shape(sk_tracker_t *t, sk_vec3_t root, pdb_shape_t *sh)
         w->sab[s] = sk_vec3_sub(b, a);
         l2 = sk_vec3_norm2(w->sab[s]);
         w->sinv[s] = inv_len2(l2);
-        w->srad[s] = m->seg[s].radius_m;
+        w->srad[s] = m->seg[s].radius_m * w->girth;
         g = sk_vec3_add(g, sk_vec3_add(sk_vec3_scale(a, 1.5f), sk_vec3_scale(b, 1.5f)));
         sh->zmin = (a.z < sh->zmin) ? a.z : sh->zmin;
         sh->zmin = (b.z < sh->zmin) ? b.z : sh->zmin;
@@ -1347,7 +1363,7 @@ static float scale_search(sk_tracker_t *t, float floor_z, float best_score, floa
             h0 = t->iw.best_model.height_m;
             p0 = t->iw.best_pose;
         }
-        if (sk_model_scale(t->model_ref, h0 * f, &t->model) == SK_OK) {
+        if (pdb_model(t, h0 * f, &t->model) == SK_OK) {
             float rms = 1.0f;
             float score;
             t->iw.pose = p0;
@@ -1367,7 +1383,7 @@ static float scale_search(sk_tracker_t *t, float floor_z, float best_score, floa
 /* Hypothesis k as a pose of t->model (scaled to it). */
 static sk_status_t hyp_pose(sk_tracker_t *t, const sk_posedb_hyp_t *hy, sk_pose_t *pose)
 {
-    sk_status_t st = sk_model_scale(t->model_ref, hy->height_m, &t->model);
+    sk_status_t st = pdb_model(t, hy->height_m, &t->model);
     if (st == SK_OK) {
         st = sk_posedb_get(&t->pdb.db, hy->pose, &t->model, pose);
     }
@@ -1483,12 +1499,19 @@ static sk_status_t pdb_search(sk_tracker_t *t, pdb_cloud_t *c)
     if (st == SK_OK) {
         uint32_t i;
         w->stats.points = w->n_pts;
-        for (i = 0U; i < w->db.n_poses; i += PDB_SEED_STRIDE) {
-            place_pose(t, c, i);
-        }
-        for (i = 0U; i < w->db.n_poses; i++) {
-            if ((i % PDB_SEED_STRIDE) != 0U) {
+        if (w->n_recs > 0U) {
+            /* a later build: the first search's records only (pdb_builds) */
+            for (i = 0U; (i < w->n_recs) && (i < SK_MAX_HYPOTHESES); i++) {
+                place_pose(t, c, w->recs[i]);
+            }
+        } else {
+            for (i = 0U; i < w->db.n_poses; i += PDB_SEED_STRIDE) {
                 place_pose(t, c, i);
+            }
+            for (i = 0U; i < w->db.n_poses; i++) {
+                if ((i % PDB_SEED_STRIDE) != 0U) {
+                    place_pose(t, c, i);
+                }
             }
         }
         heap_sort_best_first(w);
@@ -1707,7 +1730,7 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
         if (win == opp_k) {
             best_rms = w->cand_rms[opp_k];
             t->iw.best_pose = w->cand_pose[opp_k];
-            (void)sk_model_scale(t->model_ref, w->cand_height[opp_k], &t->iw.best_model);
+            (void)pdb_model(t, w->cand_height[opp_k], &t->iw.best_model);
         }
         w->stats.best_pose = w->cand_rec[win];
         w->stats.best_score = w->hyp[cand_hyp[win]].score;
@@ -1723,6 +1746,75 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
     if ((st == SK_OK) && !(best_rms <= (t->params.init_max_rms_m * pdb_len(&t->pdb)))) {
         st = SK_E_CANNOT_INIT;
     }
+    return st;
+}
+
+/* The distinct records of the hypotheses into w->recs, ascending. */
+static void collect_recs(sk_posedb_work_t *w)
+{
+    uint32_t n = 0U;
+    uint32_t k;
+    for (k = 0U; (k < w->n_hyp) && (k < SK_MAX_HYPOTHESES); k++) {
+        uint32_t r = w->hyp[k].pose;
+        bool dup = false;
+        uint32_t q;
+        for (q = 0U; q < n; q++) {
+            dup = dup || (w->recs[q] == r);
+        }
+        if (!dup) {
+            uint32_t i = n;
+            while ((i > 0U) && (w->recs[i - 1U] > r)) {
+                w->recs[i] = w->recs[i - 1U];
+                i--;
+            }
+            w->recs[i] = r;
+            n++;
+        }
+    }
+    w->n_recs = n;
+}
+
+/* Stages 1-5 at build girth (w->recs only when w->n_recs > 0). */
+static sk_status_t pdb_pass(sk_tracker_t *t, pdb_cloud_t *c, float girth)
+{
+    sk_status_t st;
+    t->pdb.girth = girth;
+    t->pdb.stats.passes++;
+    st = pdb_search(t, c);
+    if (st == SK_OK) {
+        st = pdb_refine(t, c);
+    }
+    return st;
+}
+
+/* The subject's build [skeltrack]. The skin likelihood peaks at a segment's
+ * radius and the radii grow with the height, so a subject stockier than the
+ * model (or markers further off the skin than its radii: a marker's base
+ * and half its ball) is fitted as a taller body crouched to the cloud's
+ * extent; synthetic subjects with markers at 1.3 radii started 7-11 % too
+ * tall. So the search runs at the model's build, then again at
+ * PDB_GIRTH_ALT over the records of the first search's hypotheses only (the
+ * poses are not what is in doubt; the sizes and ranks are), and the stockier
+ * build is kept when its fit RMS is below PDB_GIRTH_GAIN times the first's.
+ * Otherwise the first search is repeated over those records, which gives
+ * its result again (checked identical on 240 starts, docs/posedb.md
+ * section 6, session 10): nothing of it had to be kept meanwhile. */
+static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c)
+{
+    sk_posedb_work_t *w = &t->pdb;
+    sk_status_t st;
+    w->stats.passes = 0U;
+    w->n_recs = 0U;
+    st = pdb_pass(t, c, 1.0f);
+    if (st == SK_OK) {
+        float rms1 = t->iw.best_rms_m;
+        collect_recs(w);
+        if (!((pdb_pass(t, c, PDB_GIRTH_ALT) == SK_OK) && (t->iw.best_rms_m < (PDB_GIRTH_GAIN * rms1)))) {
+            st = pdb_pass(t, c, 1.0f);
+        }
+    }
+    w->n_recs = 0U;
+    w->stats.girth = w->girth;
     return st;
 }
 
@@ -1761,7 +1853,7 @@ static float win_track(sk_tracker_t *t, uint32_t k, sk_pose_t *pose_out)
     uint32_t f;
     uint32_t j;
     sp.max_iter = PDB_WIN_ITERS;
-    if (sk_model_scale(t->model_ref, w->cand_height[k], &t->model) == SK_OK) {
+    if (pdb_model(t, w->cand_height[k], &t->model) == SK_OK) {
         *pose_out = w->cand_pose[k];
         (void)sk_fk(&t->model, pose_out, &t->frames);
         for (j = 0U; (j < w->win_n[0]) && (n_mk < SK_MAX_MARKERS); j++) {
@@ -1831,7 +1923,7 @@ static sk_status_t pdb_window(sk_tracker_t *t, sk_pose_t *pose, uint32_t win)
         pdb_cloud_t c;
         w->win_count = 0U;
         (void)memset(&w->stats, 0, sizeof w->stats);
-        if ((pdb_search(t, &c) == SK_OK) && (pdb_refine(t, &c) == SK_OK)) {
+        if (pdb_builds(t, &c) == SK_OK) {
             win_store(t, 0U);
             w->win_count = 1U;
         }
@@ -1900,10 +1992,7 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose)
         pdb_cloud_t c;
         (void)memset(&t->pdb.stats, 0, sizeof t->pdb.stats);
         t->pdb.win_count = 0U;
-        st = pdb_search(t, &c);
-        if (st == SK_OK) {
-            st = pdb_refine(t, &c);
-        }
+        st = pdb_builds(t, &c);
         if (st == SK_OK) {
             t->model = t->iw.best_model;
             *pose = t->iw.best_pose;

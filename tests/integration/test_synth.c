@@ -593,6 +593,44 @@ static void test_bvh_retarget(void **state)
     synth_result_free(&r);
 }
 
+/* --girth: every marker sits that many times its segment radius off the
+ * bone (the same random placement otherwise), and a value out of range is
+ * refused. */
+static void test_girth(void **state)
+{
+    synth_params_t p;
+    synth_result_t a, b;
+    char err[256];
+    int k;
+    (void)state;
+    synth_params_default(&p, "human");
+    p.seconds = 0.5;
+    p.seed = 31;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), 0);
+    p.girth = 1.3;
+    assert_int_equal(synth_run(&p, &b, err, sizeof err), 0);
+    assert_int_equal(a.n_markers, b.n_markers);
+    for (k = 0; k < a.n_markers; k++) {
+        const sk_segment_t *sg = &a.model.seg[a.markers[k].segment];
+        sk_vec3_t d;
+        float ra, rb;
+        assert_int_equal(a.markers[k].segment, b.markers[k].segment);
+        assert_int_equal(sk_vec3_normalize(sg->end_m, &d), SK_OK);
+        /* distance off the bone line: the local offset minus its part along the bone */
+        ra = sk_vec3_norm(sk_vec3_sub(a.markers[k].local_m, sk_vec3_scale(d, sk_vec3_dot(a.markers[k].local_m, d))));
+        rb = sk_vec3_norm(sk_vec3_sub(b.markers[k].local_m, sk_vec3_scale(d, sk_vec3_dot(b.markers[k].local_m, d))));
+        assert_true(ra > 0.8f * sg->radius_m && ra < 1.2f * sg->radius_m);
+        assert_true(fabsf(rb - 1.3f * ra) < 1.0e-4f);
+    }
+    synth_result_free(&a);
+    synth_result_free(&b);
+    synth_params_default(&p, "human");
+    p.girth = 3.0;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "girth"));
+    synth_result_free(&a);
+}
+
 static void test_bad_options(void **state)
 {
     synth_params_t p;
@@ -666,6 +704,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
+        cmocka_unit_test(test_girth),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
         cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_sheep_mixed_plausible),          cmocka_unit_test(test_walk_feet_planted),

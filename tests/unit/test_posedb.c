@@ -279,6 +279,8 @@ static sk_vec3_t perp(sk_vec3_t e)
 }
 
 static float XYZ[3 * SK_MAX_OBS];
+/* the subject's build: markers GIRTH segment radii off the bone */
+static float GIRTH = 1.0f;
 
 /* Markers (3 per segment on the skin, 1 mm noise) of pose p of the model
  * scaled to h, turned by yaw and moved to (x, y); the truth joints into jt. */
@@ -303,7 +305,7 @@ static uint32_t make_cloud(const sk_pose_t *p0, float h, float yaw, float x, flo
             v = sk_vec3_cross(e, u);
             d = sk_vec3_add(sk_vec3_scale(u, cosf(a)), sk_vec3_scale(v, sinf(a)));
             loc = sk_vec3_add(sk_vec3_scale(scaled->seg[s].end_m, 0.25f + 0.25f * (float)k),
-                              sk_vec3_scale(d, scaled->seg[s].radius_m));
+                              sk_vec3_scale(d, GIRTH * scaled->seg[s].radius_m));
             z = sk_frames_point(&f, s, loc);
             XYZ[3 * n] = z.x + 0.001f * nrand();
             XYZ[3 * n + 1] = z.y + 0.001f * nrand();
@@ -538,6 +540,60 @@ static void test_floor_ghost(void **state)
     assert_true(e <= 0.025f);
 }
 
+/* A subject stockier than the model (markers 1.3 radii off the bone, as
+ * marker bases and a heavier build put them) is started near its height,
+ * not as a taller body crouched to the cloud, and its build is found: over
+ * the 36 poses of the family the mean height error is 3.4 cm (the search at
+ * the model's build alone, as before session 10: 6.1 cm). */
+static void test_stocky(void **state)
+{
+    const float h = 1.70f;
+    float err = 0.0f;
+    uint32_t i;
+    (void)state;
+    build_db();
+    GIRTH = 1.3f;
+    for (i = 0; i < N_FAMILY; i++) {
+        sk_pose_t p;
+        sk_model_t scaled;
+        sk_vec3_t jt[SK_MAX_JOINTS];
+        sk_frame_t fr;
+        family_pose(sk_model_human(), i, &p);
+        fr.n_obs = make_cloud(&p, h, 0.4f, -0.3f, 0.6f, &scaled, jt);
+        fr.xyz = XYZ;
+        fr.t_us = 1000;
+        posedb_tracker(1);
+        assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
+        assert_true(R.pose_valid);
+        if (!(T.pdb.stats.girth > 1.15f) || (T.pdb.stats.passes < 2U))
+            print_error("stocky subject, pose %u: build %.3f after %u passes\n", (unsigned)i,
+                        (double)T.pdb.stats.girth, (unsigned)T.pdb.stats.passes);
+        assert_true(T.pdb.stats.girth > 1.15f);
+        assert_true(T.pdb.stats.passes >= 2U);
+        err += fabsf(T.model.height_m - h);
+    }
+    GIRTH = 1.0f;
+    err /= (float)N_FAMILY;
+    if (err >= 0.025f * h) print_error("stocky subject: mean height error %.3f m\n", (double)err);
+    assert_true(err < 0.025f * h);
+    /* the model's own build: one search */
+    {
+        sk_pose_t p;
+        sk_model_t scaled;
+        sk_vec3_t jt[SK_MAX_JOINTS];
+        sk_frame_t fr;
+        family_pose(sk_model_human(), 17U, &p);
+        fr.n_obs = make_cloud(&p, h, 0.4f, -0.3f, 0.6f, &scaled, jt);
+        fr.xyz = XYZ;
+        fr.t_us = 1000;
+        posedb_tracker(1);
+        assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
+        /* the stockier build tried, not kept, the first search repeated */
+        assert_int_equal(T.pdb.stats.passes, 3U);
+        assert_true(fabsf(T.pdb.stats.girth - 1.0f) < 1.0e-6f);
+    }
+}
+
 static void test_declines(void **state)
 {
     sk_pose_t p;
@@ -626,6 +682,7 @@ int main(void)
         cmocka_unit_test(test_window),
         cmocka_unit_test(test_twins),
         cmocka_unit_test(test_floor_ghost),
+        cmocka_unit_test(test_stocky),
         cmocka_unit_test(test_declines),
         cmocka_unit_test(test_setter),
     };

@@ -86,12 +86,17 @@ typedef struct {
     float window_lambda;   /* the winner's optimization error over them plus its first-frame
                               fit score, m^2 per marker */
     uint32_t window_choice;/* the winner's candidate index (0: the single-frame winner) */
+    uint32_t passes;       /* searches run (pdb_builds: 1 to 3) */
+    float girth;           /* the subject's build chosen: skin radii over the model's (1: as the model) */
 } sk_posedb_stats_t;
 
 /* Work area of the pose-database start inside sk_tracker_t. */
 typedef struct {
     sk_posedb_t db;
     float len_scale;                 /* the start's length scale (1 for bodies of 0.7 m and larger) */
+    float girth;                     /* skin radii of the search over the model's (pdb_builds) */
+    uint32_t n_recs;                 /* 0: the search places every record; else only recs[] */
+    uint32_t recs[SK_MAX_HYPOTHESES];/* the records of the first search's hypotheses, ascending */
     uint32_t n_hyp;
     sk_posedb_hyp_t hyp[SK_MAX_HYPOTHESES]; /* the best placements, best first after the search */
     sk_posedb_stats_t stats;
