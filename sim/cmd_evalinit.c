@@ -480,7 +480,7 @@ int cmd_evalinit(int argc, char **argv)
                 d /= nd;
                 for (i = 0; i < EI_NT; i++) within[i] += d < thr[i];
                 errs[en++] = d;
-                if (per_frame) printf("frame %ld n %d err %.4f h %.3f rms %.4f ms %.1f excluded %ld\n", f, n, d, g_t.model.height_m, g_t.iw.best_rms_m, times[n_eval], n_excl);
+                if (per_frame) printf("frame %ld n %d err %.4f h %.3f girth %.2f rms %.4f ms %.1f excluded %ld\n", f, n, d, g_t.model.height_m, pdb_buf ? (double)g_t.pdb.stats.girth : 1.0, g_t.iw.best_rms_m, times[n_eval], n_excl);
                 esum += d;
             } else {
                 n_failed++;

@@ -264,6 +264,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_int(&j, "frame", s->init_frame);
     json_num(&j, "time_ms", s->init_ms);
     json_num(&j, "height_m", s->init_height_m);
+    json_num(&j, "girth", s->init_girth);
     json_num(&j, "final_height_m", s->final_height_m);
     json_obj_end(&j);
     json_obj_begin(&j, "labeling");
@@ -527,6 +528,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
             s->init_frame = f;
             s->init_ms = (t1 - t0) * 1e-3;
             s->init_height_m = (double)t->model.height_m;
+            s->init_girth = (t->params.init_method == SK_INIT_POSEDB) ? (double)t->pdb.stats.girth : 1.0;
         }
         if (t->initialized != 0U) {
             s->final_height_m = (double)t->model.height_m;

@@ -43,6 +43,7 @@ typedef struct {
     long init_frame;         /* frame where tracking first started, -1 never */
     double init_ms;          /* time of the successful initialization step */
     double init_height_m;    /* the subject height the start scaled the model to */
+    double init_girth;       /* the pose-database start's build (skin radii over the model's; 1 otherwise) */
     double final_height_m;   /* the model's height at the last tracked frame (after size refinement) */
     long lost_events;
     long frames_with_pose;
