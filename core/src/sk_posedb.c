@@ -1796,10 +1796,10 @@ static sk_status_t pdb_pass(sk_tracker_t *t, pdb_cloud_t *c, float girth)
  * PDB_GIRTH_ALT over the records of the first search's hypotheses only (the
  * poses are not what is in doubt; the sizes and ranks are), and the stockier
  * build is kept when its fit RMS is below PDB_GIRTH_GAIN times the first's.
- * Otherwise the first search is repeated over those records, which gives
- * its result again (checked identical on 240 starts, docs/posedb.md
- * section 6, session 10): nothing of it had to be kept meanwhile. */
-static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c)
+ * Otherwise the first search's winner, kept meanwhile, is put back; with
+ * every_cand (the window, which tracks all candidates of the first frame)
+ * the first search is run again in full instead. */
+static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c, bool every_cand)
 {
     sk_posedb_work_t *w = &t->pdb;
     sk_status_t st;
@@ -1808,9 +1808,26 @@ static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c)
     st = pdb_pass(t, c, 1.0f);
     if (st == SK_OK) {
         float rms1 = t->iw.best_rms_m;
+        w->keep_pose = t->iw.best_pose;
+        w->keep_height_m = t->iw.best_model.height_m;
+        w->keep_rms_m = rms1;
+        w->keep_score = w->stats.best_score;
+        w->keep_rec = w->stats.best_pose;
         collect_recs(w);
         if (!((pdb_pass(t, c, PDB_GIRTH_ALT) == SK_OK) && (t->iw.best_rms_m < (PDB_GIRTH_GAIN * rms1)))) {
-            st = pdb_pass(t, c, 1.0f);
+            w->n_recs = 0U;
+            if (every_cand) {
+                st = pdb_pass(t, c, 1.0f);
+            } else {
+                /* the winner's statistics back; the counts keep both searches' work */
+                w->girth = 1.0f;
+                w->stats.best_rms_m = w->keep_rms_m;
+                w->stats.best_score = w->keep_score;
+                w->stats.best_pose = w->keep_rec;
+                t->iw.best_pose = w->keep_pose;
+                t->iw.best_rms_m = w->keep_rms_m;
+                st = pdb_model(t, w->keep_height_m, &t->iw.best_model);
+            }
         }
     }
     w->n_recs = 0U;
@@ -1923,7 +1940,7 @@ static sk_status_t pdb_window(sk_tracker_t *t, sk_pose_t *pose, uint32_t win)
         pdb_cloud_t c;
         w->win_count = 0U;
         (void)memset(&w->stats, 0, sizeof w->stats);
-        if (pdb_builds(t, &c) == SK_OK) {
+        if (pdb_builds(t, &c, true) == SK_OK) {
             win_store(t, 0U);
             w->win_count = 1U;
         }
@@ -1992,7 +2009,7 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose)
         pdb_cloud_t c;
         (void)memset(&t->pdb.stats, 0, sizeof t->pdb.stats);
         t->pdb.win_count = 0U;
-        st = pdb_builds(t, &c);
+        st = pdb_builds(t, &c, false);
         if (st == SK_OK) {
             t->model = t->iw.best_model;
             *pose = t->iw.best_pose;

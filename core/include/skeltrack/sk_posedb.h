@@ -86,7 +86,7 @@ typedef struct {
     float window_lambda;   /* the winner's optimization error over them plus its first-frame
                               fit score, m^2 per marker */
     uint32_t window_choice;/* the winner's candidate index (0: the single-frame winner) */
-    uint32_t passes;       /* searches run (pdb_builds: 1 to 3) */
+    uint32_t passes;       /* searches run (pdb_builds: 1, 2, or 3 with a window) */
     float girth;           /* the subject's build chosen: skin radii over the model's (1: as the model) */
 } sk_posedb_stats_t;
 
@@ -97,6 +97,12 @@ typedef struct {
     float girth;                     /* skin radii of the search over the model's (pdb_builds) */
     uint32_t n_recs;                 /* 0: the search places every record; else only recs[] */
     uint32_t recs[SK_MAX_HYPOTHESES];/* the records of the first search's hypotheses, ascending */
+    /* the first search's winner while the stockier build is tried (pdb_builds) */
+    sk_pose_t keep_pose;
+    float keep_height_m;
+    float keep_rms_m;
+    float keep_score;                /* its stats.best_score and best_pose */
+    uint32_t keep_rec;
     uint32_t n_hyp;
     sk_posedb_hyp_t hyp[SK_MAX_HYPOTHESES]; /* the best placements, best first after the search */
     sk_posedb_stats_t stats;
