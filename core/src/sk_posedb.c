@@ -433,6 +433,8 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_HUBER_M 0.03f         /* Huber width of the ICP */
 #define PDB_GIRTH_ALT 1.2f        /* the stockier build tried second, times the model's radii */
 #define PDB_GIRTH_GAIN 0.8f       /* its fit RMS must be below this times the model build's */
+#define PDB_GIRTH_OUT 1.02f       /* tried when the first fit's markers sit, in the median, this many radii off the bone */
+#define PDB_GIRTH_REACH 2.5f      /* points further than this many radii off their bone are not skin */
 
 /* The model at height_m with the search's build: every skin radius times
  * w->girth (pdb_builds). */
@@ -1749,6 +1751,46 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
     return st;
 }
 
+/* Where the winner's markers sit: the median over the points of their
+ * distance from the bone of their most likely segment over that segment's
+ * radius (points beyond PDB_GIRTH_REACH radii are not skin); 1 when too few
+ * points are skin. */
+static float girth_ratio(sk_tracker_t *t)
+{
+    sk_posedb_work_t *w = &t->pdb;
+    float g = 1.0f;
+    uint32_t n = 0U;
+    uint32_t j;
+    (void)sk_fk(&t->iw.best_model, &t->iw.best_pose, &t->frames);
+    for (j = 0U; (j < t->n_valid) && (n < SK_MAX_OBS); j++) {
+        if (t->obs_state[j] == SK_OBS_VALID) {
+            sk_vec3_t a;
+            sk_vec3_t b;
+            float lik;
+            uint32_t s = sk_segment_best(&t->iw.best_model, &t->frames, t->obs[j], &lik);
+            float r = t->iw.best_model.seg[s].radius_m;
+            float d;
+            sk_frames_bone(&t->iw.best_model, &t->frames, s, &a, &b);
+            d = sk_vec3_point_segment_dist(t->obs[j], a, b, NULL);
+            if ((r > SK_EPS) && (d < (PDB_GIRTH_REACH * r))) {
+                /* insertion into the sorted w->fixed[0..n) */
+                float v = d / r;
+                uint32_t i = n;
+                while ((i > 0U) && (w->fixed[i - 1U] > v)) {
+                    w->fixed[i] = w->fixed[i - 1U];
+                    i--;
+                }
+                w->fixed[i] = v;
+                n++;
+            }
+        }
+    }
+    if (n >= PDB_MIN_POINTS) {
+        g = w->fixed[n / 2U];
+    }
+    return g;
+}
+
 /* The distinct records of the hypotheses into w->recs, ascending. */
 static void collect_recs(sk_posedb_work_t *w)
 {
@@ -1792,10 +1834,14 @@ static sk_status_t pdb_pass(sk_tracker_t *t, pdb_cloud_t *c, float girth)
  * model (or markers further off the skin than its radii: a marker's base
  * and half its ball) is fitted as a taller body crouched to the cloud's
  * extent; synthetic subjects with markers at 1.3 radii started 7-11 % too
- * tall. So the search runs at the model's build, then again at
+ * tall. So the search runs at the model's build and, when its winner leaves
+ * the markers outside the skin (girth_ratio above PDB_GIRTH_OUT), again at
  * PDB_GIRTH_ALT over the records of the first search's hypotheses only (the
- * poses are not what is in doubt; the sizes and ranks are), and the stockier
+ * poses are not what is in doubt; the sizes and ranks are); the stockier
  * build is kept when its fit RMS is below PDB_GIRTH_GAIN times the first's.
+ * (Without the first test a poor fit of a subject of the model's build, its
+ * markers on both sides of the skin, was taken over by a stockier body on
+ * 4 of 191 synthetic tuning frames.)
  * Otherwise the first search's winner, kept meanwhile, is put back; with
  * every_cand (the window, which tracks all candidates of the first frame)
  * the first search is run again in full instead. */
@@ -1806,7 +1852,7 @@ static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c, bool every_cand)
     w->stats.passes = 0U;
     w->n_recs = 0U;
     st = pdb_pass(t, c, 1.0f);
-    if (st == SK_OK) {
+    if ((st == SK_OK) && (girth_ratio(t) > PDB_GIRTH_OUT)) {
         float rms1 = t->iw.best_rms_m;
         w->keep_pose = t->iw.best_pose;
         w->keep_height_m = t->iw.best_model.height_m;

@@ -588,8 +588,8 @@ static void test_stocky(void **state)
         fr.t_us = 1000;
         posedb_tracker(1);
         assert_int_equal(sk_tracker_step(&T, &fr, &R), SK_OK);
-        /* the stockier build tried and not kept: the first search's winner */
-        assert_int_equal(T.pdb.stats.passes, 2U);
+        /* its markers sit on the skin: the stockier build is not even tried */
+        assert_int_equal(T.pdb.stats.passes, 1U);
         assert_true(fabsf(T.pdb.stats.girth - 1.0f) < 1.0e-6f);
     }
 }
