@@ -54,6 +54,9 @@ uint32_t sk_label_return_check(sk_tracker_t *t);
  * the gate in one frame); returns the labels moved. */
 uint32_t sk_label_move_check(sk_tracker_t *t);
 void sk_label_candidates(sk_tracker_t *t, int64_t t_us);
+/* Median of n floats (v sorted in place by insertion; the upper median,
+ * v[n / 2]; 0 for n = 0). */
+float sk_median_inplace(float *v, uint32_t n);
 
 /* sk_tracker.c: after stage 1 (t->tg[0..n_tg) the targets of its labels),
  * segments no labeled marker depends on, and subtrees with at least three

@@ -67,8 +67,7 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float
     return made;
 }
 
-/* Median of n floats (sorted in place, n <= SK_MAX_MARKERS). */
-static float median_inplace(float *v, uint32_t n)
+float sk_median_inplace(float *v, uint32_t n)
 {
     uint32_t i;
     for (i = 1U; i < n; i++) {
@@ -120,7 +119,7 @@ static sk_vec3_t nn_median(sk_tracker_t *t, const sk_vec3_t *pred, uint32_t n_ro
         }
     }
     if (n > 0U) {
-        med = sk_vec3(median_inplace(dx, n), median_inplace(dy, n), median_inplace(dz, n));
+        med = sk_vec3(sk_median_inplace(dx, n), sk_median_inplace(dy, n), sk_median_inplace(dz, n));
     }
     *n_out = n;
     return med;

@@ -1773,20 +1773,13 @@ static float girth_ratio(sk_tracker_t *t)
             sk_frames_bone(&t->iw.best_model, &t->frames, s, &a, &b);
             d = sk_vec3_point_segment_dist(t->obs[j], a, b, NULL);
             if ((r > SK_EPS) && (d < (PDB_GIRTH_REACH * r))) {
-                /* insertion into the sorted w->fixed[0..n) */
-                float v = d / r;
-                uint32_t i = n;
-                while ((i > 0U) && (w->fixed[i - 1U] > v)) {
-                    w->fixed[i] = w->fixed[i - 1U];
-                    i--;
-                }
-                w->fixed[i] = v;
+                w->fixed[n] = d / r;
                 n++;
             }
         }
     }
     if (n >= PDB_MIN_POINTS) {
-        g = w->fixed[n / 2U];
+        g = sk_median_inplace(w->fixed, n);
     }
     return g;
 }
