@@ -1831,13 +1831,13 @@ static sk_status_t pdb_pass(sk_tracker_t *t, pdb_cloud_t *c, float girth)
  * the markers outside the skin (girth_ratio above PDB_GIRTH_OUT), again at
  * PDB_GIRTH_ALT over the records of the first search's hypotheses only (the
  * poses are not what is in doubt; the sizes and ranks are); the stockier
- * build is kept when its fit RMS is below PDB_GIRTH_GAIN times the first's.
- * (Without the first test a poor fit of a subject of the model's build, its
- * markers on both sides of the skin, was taken over by a stockier body on
- * 4 of 191 synthetic tuning frames.)
- * Otherwise the first search's winner, kept meanwhile, is put back; with
- * every_cand (the window, which tracks all candidates of the first frame)
- * the first search is run again in full instead. */
+ * build is kept when its fit RMS is below PDB_GIRTH_GAIN times the first's,
+ * else the first search's winner, kept meanwhile, is put back (with
+ * every_cand, the window, which tracks all candidates of the first frame,
+ * the first search is run again in full instead). Without the test on
+ * where the markers sit, a poor fit of a subject of the model's build (its
+ * markers on both sides of the skin) was taken over by a stockier body on
+ * 4 of 191 synthetic tuning frames. */
 static sk_status_t pdb_builds(sk_tracker_t *t, pdb_cloud_t *c, bool every_cand)
 {
     sk_posedb_work_t *w = &t->pdb;
