@@ -30,6 +30,18 @@ sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t
     return sk_mat3_tmulv(f->rmat[seg], sk_vec3_sub(c, f->pos_m[seg]));
 }
 
+float sk_init_bone_dist(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, uint32_t *seg, float *radius_m)
+{
+    sk_vec3_t a;
+    sk_vec3_t b;
+    float lik;
+    uint32_t s = sk_segment_best(m, f, z, &lik);
+    sk_frames_bone(m, f, s, &a, &b);
+    *seg = s;
+    *radius_m = m->seg[s].radius_m;
+    return sk_vec3_point_segment_dist(z, a, b, NULL);
+}
+
 static float fit_score(sk_tracker_t *t, const sk_pose_t *pose, float len, bool limbs_only, float *rms_out);
 
 float sk_init_fit_score(sk_tracker_t *t, const sk_pose_t *pose, float *rms_out)
@@ -61,13 +73,9 @@ static float fit_score(sk_tracker_t *t, const sk_pose_t *pose, float len, bool l
     }
     for (j = 0U; j < t->n_valid; j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
-            sk_vec3_t a;
-            sk_vec3_t b;
-            float lik;
-            uint32_t s = sk_segment_best(&t->model, &t->frames, t->obs[j], &lik);
-            float e;
-            sk_frames_bone(&t->model, &t->frames, s, &a, &b);
-            e = fabsf(sk_vec3_point_segment_dist(t->obs[j], a, b, NULL) - t->model.seg[s].radius_m);
+            uint32_t s;
+            float r;
+            float e = fabsf(sk_init_bone_dist(&t->model, &t->frames, t->obs[j], &s, &r) - r);
             e = (e < cap) ? e : cap;
             sum += e * e;
             n++;

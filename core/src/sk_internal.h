@@ -81,6 +81,9 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose);
 /* sk_init_fit.c: the closest skin point of segment seg to z, in the
  * segment's frame (the ICP target of the model-fitting starts). */
 sk_vec3_t sk_init_skin_local(const sk_model_t *m, const sk_frames_t *f, uint32_t seg, sk_vec3_t z);
+/* Distance of z from the bone of its most likely segment (pose f of m),
+ * whose index goes to *seg and radius to *radius_m. */
+float sk_init_bone_dist(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, uint32_t *seg, float *radius_m);
 /* Score of t->model at pose against the valid points: mean squared distance
  * of each point from the skin of its best segment (capped), plus a term for
  * each limb segment or head no point lies on (a short trunk or neck segment

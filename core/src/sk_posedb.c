@@ -1764,14 +1764,9 @@ static float girth_ratio(sk_tracker_t *t)
     (void)sk_fk(&t->iw.best_model, &t->iw.best_pose, &t->frames);
     for (j = 0U; (j < t->n_valid) && (n < SK_MAX_OBS); j++) {
         if (t->obs_state[j] == SK_OBS_VALID) {
-            sk_vec3_t a;
-            sk_vec3_t b;
-            float lik;
-            uint32_t s = sk_segment_best(&t->iw.best_model, &t->frames, t->obs[j], &lik);
-            float r = t->iw.best_model.seg[s].radius_m;
-            float d;
-            sk_frames_bone(&t->iw.best_model, &t->frames, s, &a, &b);
-            d = sk_vec3_point_segment_dist(t->obs[j], a, b, NULL);
+            uint32_t s;
+            float r;
+            float d = sk_init_bone_dist(&t->iw.best_model, &t->frames, t->obs[j], &s, &r);
             if ((r > SK_EPS) && (d < (PDB_GIRTH_REACH * r))) {
                 w->fixed[n] = d / r;
                 n++;
