@@ -23,6 +23,8 @@ static void usage(FILE *f)
             "  --motion-bvh FILE drive the human model from a BVH capture (CMU skeleton)\n"
             "  --height M        subject height (default: model height +-15 %% from the seed)\n"
             "  --markers K       markers freely placed (sheep 36, human 41)\n"
+            "  --landmarks       the human's markers on the 39 anatomical landmarks of a\n"
+            "                    full-body protocol (Plug-in Gait names), not freely placed\n"
             "  --noise-mm X      measurement noise sigma per axis (0.5)\n"
             "  --wobble-mm X     soft-tissue wobble amplitude, average segment (4)\n"
             "  --shift-mm X      largest slow marker shift on the coat (20)\n"
@@ -89,6 +91,10 @@ int cmd_synth(int argc, char **argv)
         if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
             usage(stdout);
             return 0;
+        }
+        if (strcmp(a, "--landmarks") == 0) {
+            p.landmarks = 1;
+            continue;
         }
         if (strcmp(a, "--no-cameras") == 0) {
             p.cameras = 0;

@@ -92,6 +92,7 @@ void synth_params_default(synth_params_t *p, const char *model)
     p->ghosts = 0.5;
     p->merge_mm = 5.0;
     p->cameras = 1;
+    p->landmarks = 0;
 }
 
 static const char *const sheep_motions[] = {"mixed", "stand", "walk", "trot", "turn", "graze",
@@ -207,6 +208,18 @@ int synth_run(const synth_params_t *p, synth_result_t *out, char *err, size_t er
     }
     rate = p->rate_hz > 0.0 ? p->rate_hz : (biped ? 100.0 : 300.0);
     out->params.rate_hz = rate;
+    if (out->params.landmarks != 0) {
+        if (!biped || sk_model_find_segment(&base, "l_thigh") < 0) {
+            snprintf(err, errlen, "--landmarks places the built-in human's markers only");
+            return -1;
+        }
+        if (out->params.n_markers >= 0 && out->params.n_markers != SYNTH_LANDMARKS) {
+            snprintf(err, errlen, "--landmarks places %d markers; --markers %d asks otherwise", SYNTH_LANDMARKS,
+                     out->params.n_markers);
+            return -1;
+        }
+        out->params.n_markers = SYNTH_LANDMARKS;
+    }
     if (out->params.n_markers < 0) {
         out->params.n_markers = biped ? 41 : 36;
     }
@@ -395,6 +408,7 @@ int synth_write_sidecar(const synth_result_t *r, const char *path, const char *r
     json_num(&j, "ghosts", p->ghosts);
     json_num(&j, "merge_mm", p->merge_mm);
     json_bool(&j, "cameras", p->cameras);
+    json_bool(&j, "landmarks", p->landmarks);
     json_obj_end(&j);
     json_str(&j, "model_name", r->model.name);
     json_num(&j, "model_height_m", (double)r->model.height_m);

@@ -44,6 +44,7 @@ typedef struct {
     double ghosts;                  /* mean ghost points per frame */
     double merge_mm;                /* markers closer than this merge (0: off) */
     int cameras;                    /* 1: visibility from the barn camera layout */
+    int landmarks;                  /* 1: the human's markers on a protocol's anatomical landmarks */
 } synth_params_t;
 
 /* One placed marker. */

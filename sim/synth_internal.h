@@ -35,7 +35,11 @@ int synth_rng_int(synth_rng_t *g, int n);          /* [0, n) */
 
 /* Motion: fill out->poses (n_frames) for the resolved params. 0 / -1. */
 int synth_motion(synth_result_t *out, char *err, size_t errlen);
-/* Markers: place out->n_markers markers. 0 / -1. */
+/* Markers of --landmarks: a full-body protocol's 39 (synth_markers.c). */
+#define SYNTH_LANDMARKS 39
+
+/* Markers: place out->n_markers markers (free placement, or the landmarks of
+ * out->params.landmarks). 0 / -1. */
 int synth_markers_place(synth_result_t *out, char *err, size_t errlen);
 /* Artifacts and the recording: fills out->rec and the stats. 0 / -1. */
 int synth_artifacts(synth_result_t *out, char *err, size_t errlen);

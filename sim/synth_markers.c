@@ -43,6 +43,126 @@ static sk_vec3_t any_perp(sk_vec3_t d)
     return p;
 }
 
+/* The slow shift and the wobble of marker mk on segment sg, whose skin
+ * normal is nrm and bone direction d (both placements). */
+static void marker_motion(const synth_result_t *out, synth_marker_t *mk, const sk_segment_t *sg, sk_vec3_t d,
+                          sk_vec3_t nrm, synth_rng_t *gs)
+{
+    /* tangential shift direction: a random mix of along-bone and around-bone */
+    double a = synth_rng_range(gs, 0.0, 2.0 * SYNTH_PI);
+    sk_vec3_t tan2 = sk_vec3_cross(nrm, d);
+    sk_vec3_t sd = sk_vec3_add(sk_vec3_scale(d, (float)cos(a)), sk_vec3_scale(tan2, (float)sin(a)));
+    (void)sk_vec3_normalize(sd, &mk->shift_dir);
+    /* about a third of the markers slide by up to the full
+     * amount, the rest stay within 15 % of it */
+    mk->shift_max_m = out->params.shift_mm * 1e-3 *
+                      (synth_rng_uniform(gs) < 0.33 ? synth_rng_range(gs, 0.5, 1.0) : synth_rng_range(gs, 0.0, 0.15));
+    mk->wobble_max_m = out->params.wobble_mm * 1e-3 * wobble_factor(sg);
+}
+
+/* --landmarks: the 39 markers of a full-body protocol (the names and sites of
+ * Vicon's Plug-in Gait full-body set: 4 head, C7, T10, CLAV, STRN, RBAK, and
+ * per side the shoulder (acromion), upper arm, elbow (lateral epicondyle),
+ * forearm, two wrist markers (radial and ulnar styloid), finger (second
+ * metacarpal head), ASIS, PSIS, thigh, knee (lateral femoral epicondyle),
+ * tibia, ankle (lateral malleolus), heel, toe (second metatarsal head)).
+ * Each site: a segment, how far along its bone (0 its origin joint, 1 its
+ * end joint), the direction off the bone in the model's rest frame (x
+ * forward, y left, z up; mirrored for the right side) and the distance of
+ * the marker's centre from the bone line on a 1.75 m subject (marker radius
+ * and base included), from typical adult surface anatomy: bony landmarks sit
+ * nearer the bone than a segment's mean soft tissue (the knee marker 5.5 cm
+ * off the knee's axis, the thigh's radius being 7 cm). The distances scale
+ * with the subject's height and with --girth. */
+typedef struct {
+    const char *name; /* left-side or midline name; right side: 'L' -> 'R' */
+    const char *segment;
+    int sided;        /* 1: one per side (segment name "l_..." mirrored) */
+    float t;          /* along the bone */
+    float dx, dy, dz; /* direction off the bone (left side) */
+    float dist_m;     /* at 1.75 m */
+} landmark_t;
+
+#define SYNTH_LANDMARK_REF_H 1.75
+
+static const landmark_t landmarks[] = {
+    {"LFHD", "head", 1, 0.45f, 0.8f, 0.5f, 0.0f, 0.100f},
+    {"LBHD", "head", 1, 0.45f, -0.8f, 0.5f, 0.0f, 0.100f},
+    {"C7", "thorax", 0, 1.00f, -1.0f, 0.0f, 0.0f, 0.080f},
+    {"T10", "abdomen", 0, 0.95f, -1.0f, 0.0f, 0.0f, 0.110f},
+    {"CLAV", "thorax", 0, 0.95f, 1.0f, 0.0f, 0.0f, 0.085f},
+    {"STRN", "thorax", 0, 0.10f, 1.0f, 0.0f, 0.0f, 0.120f},
+    {"RBAK", "thorax", 0, 0.60f, -0.8f, -0.6f, 0.0f, 0.120f},
+    {"LSHO", "thorax", 1, 1.00f, 0.0f, 1.0f, 0.15f, 0.180f},
+    {"LUPA", "l_upperarm", 1, 0.50f, 0.0f, 1.0f, 0.0f, 0.050f},
+    {"LELB", "l_upperarm", 1, 1.00f, -0.3f, 1.0f, 0.0f, 0.045f},
+    {"LFRM", "l_forearm", 1, 0.60f, -0.5f, 1.0f, 0.0f, 0.045f},
+    {"LWRA", "l_forearm", 1, 1.00f, 1.0f, 0.3f, 0.0f, 0.035f},
+    {"LWRB", "l_forearm", 1, 1.00f, -1.0f, 0.3f, 0.0f, 0.035f},
+    {"LFIN", "l_hand", 1, 0.45f, 0.3f, 1.0f, 0.0f, 0.025f},
+    {"LASI", "pelvis", 1, 0.55f, 0.55f, 0.83f, 0.0f, 0.145f},
+    {"LPSI", "pelvis", 1, 0.70f, -0.9f, 0.42f, 0.0f, 0.110f},
+    {"LTHI", "l_thigh", 1, 0.60f, 0.0f, 1.0f, 0.0f, 0.085f},
+    {"LKNE", "l_thigh", 1, 1.00f, 0.0f, 1.0f, 0.0f, 0.055f},
+    {"LTIB", "l_shank", 1, 0.55f, 0.3f, 1.0f, 0.0f, 0.060f},
+    {"LANK", "l_shank", 1, 1.00f, 0.0f, 1.0f, 0.0f, 0.040f},
+    {"LHEE", "l_foot", 1, 0.00f, -0.9f, 0.0f, -0.45f, 0.075f},
+    {"LTOE", "l_foot", 1, 0.70f, 0.0f, 0.0f, 1.0f, 0.030f},
+};
+
+static int landmarks_place(synth_result_t *out, char *err, size_t errlen)
+{
+    const sk_model_t *m = &out->model;
+    double scale = out->params.height_m / SYNTH_LANDMARK_REF_H * out->params.girth;
+    synth_rng_t gs;
+    size_t q;
+    int side;
+    int k = 0;
+    synth_rng_seed(&gs, out->params.seed, SYNTH_STREAM_SHIFT);
+    for (q = 0; q < sizeof landmarks / sizeof landmarks[0]; q++) {
+        const landmark_t *L = &landmarks[q];
+        for (side = 0; side < (L->sided ? 2 : 1); side++) {
+            char seg[SK_NAME_LEN];
+            synth_marker_t *mk;
+            const sk_segment_t *sg;
+            sk_vec3_t d, nrm;
+            int32_t si;
+            float sy = side == 0 ? 1.0f : -1.0f;
+            snprintf(seg, sizeof seg, "%s", L->segment);
+            if (side == 1 && seg[0] == 'l' && seg[1] == '_') {
+                seg[0] = 'r';
+            }
+            si = sk_model_find_segment(m, seg);
+            if (si < 0 || k >= out->n_markers) {
+                snprintf(err, errlen, "--landmarks: model %s has no segment %s", m->name, seg);
+                return -1;
+            }
+            sg = &m->seg[si];
+            mk = &out->markers[k];
+            if (sk_vec3_normalize(sg->end_m, &d) != SK_OK) {
+                d = sk_vec3(0.0f, 0.0f, 1.0f);
+            }
+            if (sk_vec3_normalize(sk_vec3(L->dx, sy * L->dy, L->dz), &nrm) != SK_OK) {
+                nrm = any_perp(d);
+            }
+            mk->segment = (int)si;
+            mk->normal = nrm;
+            mk->local_m = sk_vec3_add(sk_vec3_scale(sg->end_m, L->t), sk_vec3_scale(nrm, (float)(L->dist_m * scale)));
+            marker_motion(out, mk, sg, d, nrm, &gs);
+            snprintf(mk->label, sizeof mk->label, "%s", L->name);
+            if (side == 1 || (L->name[0] == 'L' && L->sided)) {
+                mk->label[0] = side == 1 ? 'R' : 'L';
+            }
+            k++;
+        }
+    }
+    if (k != out->n_markers) {
+        snprintf(err, errlen, "internal: placed %d of %d landmarks", k, out->n_markers);
+        return -1;
+    }
+    return 0;
+}
+
 int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
 {
     const sk_model_t *m = &out->model;
@@ -56,6 +176,9 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
     synth_rng_t g;
     synth_rng_t gs;
 
+    if (out->params.landmarks != 0) {
+        return landmarks_place(out, err, errlen);
+    }
     synth_rng_seed(&g, out->params.seed, SYNTH_STREAM_MARKERS);
     synth_rng_seed(&gs, out->params.seed, SYNTH_STREAM_SHIFT);
     memset(count, 0, sizeof count);
@@ -179,19 +302,7 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
             mk->segment = (int)s;
             mk->normal = nrm;
             mk->local_m = sk_vec3_add(sk_vec3_scale(d, (float)(t * L)), sk_vec3_scale(nrm, (float)rad));
-            {
-                /* tangential shift direction: a random mix of along-bone and around-bone */
-                double a = synth_rng_range(&gs, 0.0, 2.0 * SYNTH_PI);
-                sk_vec3_t tan2 = sk_vec3_cross(nrm, d);
-                sk_vec3_t sd = sk_vec3_add(sk_vec3_scale(d, (float)cos(a)), sk_vec3_scale(tan2, (float)sin(a)));
-                (void)sk_vec3_normalize(sd, &mk->shift_dir);
-                /* about a third of the markers slide by up to the full
-                 * amount, the rest stay within 15 % of it */
-                mk->shift_max_m = out->params.shift_mm * 1e-3 *
-                                  (synth_rng_uniform(&gs) < 0.33 ? synth_rng_range(&gs, 0.5, 1.0)
-                                                                 : synth_rng_range(&gs, 0.0, 0.15));
-            }
-            mk->wobble_max_m = out->params.wobble_mm * 1e-3 * wobble_factor(sg);
+            marker_motion(out, mk, sg, d, nrm, &gs);
             snprintf(mk->label, sizeof mk->label, "M%02d_%s", k + 1, sg->name);
             k++;
         }

@@ -631,6 +631,78 @@ static void test_girth(void **state)
     synth_result_free(&a);
 }
 
+/* --landmarks: the 39 markers of a full-body protocol, each at its site;
+ * the right side mirrors the left, the distances scale with height and
+ * build, and bony sites sit nearer the bone than the segment's radius */
+static int find_label(const synth_result_t *r, const char *name)
+{
+    int k;
+    for (k = 0; k < r->n_markers; k++) {
+        if (strcmp(r->markers[k].label, name) == 0) return k;
+    }
+    return -1;
+}
+
+static float off_bone(const synth_result_t *r, int k)
+{
+    const sk_segment_t *sg = &r->model.seg[r->markers[k].segment];
+    sk_vec3_t d;
+    sk_vec3_t l = r->markers[k].local_m;
+    assert_int_equal(sk_vec3_normalize(sg->end_m, &d), SK_OK);
+    return sk_vec3_norm(sk_vec3_sub(l, sk_vec3_scale(d, sk_vec3_dot(l, d))));
+}
+
+static void test_landmarks(void **state)
+{
+    synth_params_t p;
+    synth_result_t a, b;
+    char err[256];
+    int k, j, lk, rk;
+    (void)state;
+    synth_params_default(&p, "human");
+    p.seconds = 0.5;
+    p.seed = 31;
+    p.height_m = 1.75;
+    p.landmarks = 1;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), 0);
+    assert_int_equal(a.n_markers, 39);
+    for (k = 0; k < a.n_markers; k++) {
+        for (j = k + 1; j < a.n_markers; j++) assert_string_not_equal(a.markers[k].label, a.markers[j].label);
+    }
+    lk = find_label(&a, "LKNE");
+    rk = find_label(&a, "RKNE");
+    assert_true(lk >= 0 && rk >= 0 && find_label(&a, "C7") >= 0 && find_label(&a, "RBAK") >= 0);
+    assert_int_equal(a.markers[lk].segment, sk_model_find_segment(&a.model, "l_thigh"));
+    assert_int_equal(a.markers[rk].segment, sk_model_find_segment(&a.model, "r_thigh"));
+    /* mirrored: left is +y in the rest frame */
+    assert_true(a.markers[lk].local_m.y > 0.04f);
+    assert_true(fabsf(a.markers[lk].local_m.y + a.markers[rk].local_m.y) < 1.0e-5f);
+    assert_true(fabsf(a.markers[lk].local_m.x - a.markers[rk].local_m.x) < 1.0e-5f);
+    /* the knee's lateral epicondyle: 5.5 cm off the bone at 1.75 m, inside the thigh's radius */
+    assert_true(fabsf(off_bone(&a, lk) - 0.055f) < 1.0e-4f);
+    assert_true(off_bone(&a, lk) < a.model.seg[a.markers[lk].segment].radius_m);
+    p.height_m = 1.75 * 1.1;
+    p.girth = 1.2;
+    assert_int_equal(synth_run(&p, &b, err, sizeof err), 0);
+    for (k = 0; k < a.n_markers; k++) {
+        assert_string_equal(a.markers[k].label, b.markers[k].label);
+        assert_true(fabsf(off_bone(&b, k) - 1.1f * 1.2f * off_bone(&a, k)) < 2.0e-4f);
+    }
+    synth_result_free(&a);
+    synth_result_free(&b);
+    synth_params_default(&p, "sheep");
+    p.landmarks = 1;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "landmarks"));
+    synth_result_free(&a);
+    synth_params_default(&p, "human");
+    p.landmarks = 1;
+    p.n_markers = 41;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "landmarks"));
+    synth_result_free(&a);
+}
+
 static void test_bad_options(void **state)
 {
     synth_params_t p;
@@ -705,6 +777,7 @@ int main(void)
         cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_girth),
+        cmocka_unit_test(test_landmarks),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
         cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_sheep_mixed_plausible),          cmocka_unit_test(test_walk_feet_planted),
