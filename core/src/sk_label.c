@@ -28,6 +28,13 @@
 #define LOST_FIT_TOL_M 0.01f
 /* ... seen for this long (s): a returning marker needs no new_marker_s */
 #define LOST_RETURN_S 0.05f
+/* A candidate rides a segment while its offset there spreads less than
+ * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
+ * follows, it starts over. Segments it follows besides the one it rides by
+ * likelihood: likelihood >= CAND_ALT_LIK_MIN when it is first seen. */
+#define CAND_RIDE_M 0.01f
+#define CAND_DROP_M 0.02f
+#define CAND_ALT_LIK_MIN 0.05f
 
 /* Assign rows (markers, predicted positions pred[], gates gate[]) to the
  * still-unlabeled valid observations; returns the number of labels made.
@@ -317,12 +324,81 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
 
 static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z)
 {
-    sk_vec3_t y = sk_mat3_tmulv(f->rmat[c->segment], sk_vec3_sub(z, f->pos_m[c->segment]));
     float n = (float)c->frames; /* >= 1 */
-    sk_vec3_t d = sk_vec3_sub(y, c->local_mean);
-    c->local_mean = sk_vec3_add(c->local_mean, sk_vec3_scale(d, 1.0f / n));
-    c->local_spread += (sk_vec3_norm2(d) - c->local_spread) / n;
+    uint32_t k;
+    for (k = 0U; (k < c->n_seg) && (k < SK_CAND_SEGS); k++) {
+        uint32_t s = c->seg[k];
+        sk_vec3_t y = sk_mat3_tmulv(f->rmat[s], sk_vec3_sub(z, f->pos_m[s]));
+        sk_vec3_t d = sk_vec3_sub(y, c->local_mean[k]);
+        c->local_mean[k] = sk_vec3_add(c->local_mean[k], sk_vec3_scale(d, 1.0f / n));
+        c->local_spread[k] += (sk_vec3_norm2(d) - c->local_spread[k]) / n;
+    }
     c->pos_m = z;
+}
+
+/* A candidate starts at z: on the segment z rides (sk_segment_ridden) and
+ * the next most likely ones (likelihood >= CAND_ALT_LIK_MIN, best first,
+ * ties by index). */
+static void candidate_start(sk_candidate_t *c, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, int64_t t_us)
+{
+    float lik;
+    uint32_t n = 1U;
+    uint32_t k;
+    c->active = 1U;
+    c->segment = (uint8_t)sk_segment_ridden(m, f, z, &lik);
+    c->seg[0] = c->segment;
+    while (n < SK_CAND_SEGS) {
+        int32_t bs = -1;
+        float bl = CAND_ALT_LIK_MIN;
+        uint32_t s;
+        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+            bool listed = false;
+            for (k = 0U; k < n; k++) {
+                listed = listed || ((uint32_t)c->seg[k] == s);
+            }
+            if (!listed) {
+                float l = sk_segment_likelihood(m, f, s, z);
+                if (l > bl) {
+                    bl = l;
+                    bs = (int32_t)s;
+                }
+            }
+        }
+        if (bs < 0) {
+            break;
+        }
+        c->seg[n] = (uint8_t)bs;
+        n++;
+    }
+    c->n_seg = (uint8_t)n;
+    for (k = 0U; k < n; k++) {
+        uint32_t s = c->seg[k];
+        c->local_mean[k] = sk_mat3_tmulv(f->rmat[s], sk_vec3_sub(z, f->pos_m[s]));
+        c->local_spread[k] = 0.0f;
+    }
+    c->frames = 1U;
+    c->first_us = t_us;
+    c->pos_m = z;
+}
+
+/* The segment (index into c->seg) the candidate rides: where z is likely
+ * enough (>= lik_min) and its offset spread is below max2. The segment z
+ * rides by likelihood when it does (two segments that move as one, thorax
+ * and abdomen, ride it both), else the other with the lowest spread; -1
+ * when none. */
+static int32_t candidate_rides(const sk_candidate_t *c, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z,
+                               float lik_min, float max2)
+{
+    int32_t best = -1;
+    float bs = max2;
+    uint32_t k;
+    for (k = 0U; (k < c->n_seg) && (k < SK_CAND_SEGS) && (best != 0); k++) {
+        if ((c->local_spread[k] < bs) && (sk_segment_likelihood(m, f, c->seg[k], z) >= lik_min)) {
+            bs = c->local_spread[k];
+            best = (int32_t)k;
+        }
+    }
+    return best;
 }
 
 /* Mean squared mismatch between the distances of z to the markers labeled in
@@ -452,7 +528,7 @@ static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
      * drifted while it was away; a new one starts from the candidate's */
     if (old < 0) {
         mk->seen_frames = 0U;
-        sk_kalman_marker_start(mk, c->local_mean, t->params.kf_init_var);
+        sk_kalman_marker_start(mk, c->local_mean[0], t->params.kf_init_var);
         sk_kalman_marker_alts(mk, &t->model, &t->frames, t->obs[j]);
     }
     t->obs_label[j] = (int16_t)id;
@@ -492,11 +568,11 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                 }
                 candidate_stats(c, &t->frames, z);
                 {
-                    float lik = sk_segment_likelihood(&t->model, &t->frames, c->segment, z);
                     int64_t age_us = t_us - c->first_us;
                     float age_s = (float)age_us * 1.0e-6f;
-                    if ((c->frames >= 20U) && (c->local_spread > (0.02f * 0.02f))) {
-                        /* it does not ride this segment: start over on the best one now */
+                    if ((c->frames >= 20U) &&
+                        (candidate_rides(c, &t->model, &t->frames, z, 0.0f, CAND_DROP_M * CAND_DROP_M) < 0)) {
+                        /* it rides none of its segments: start over on the best ones now */
                         c->active = 0U;
                     }
                     if ((c->active != 0U) && (age_s >= LOST_RETURN_S)) {
@@ -505,10 +581,15 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                          * coming back: its distances to the markers seen on that
                          * marker's segment are the offsets' (pose-free: the frame
                          * of a segment that lost markers may have drifted) */
-                        bool rides = (age_s >= p->new_marker_s) && (lik >= p->lik_init_min) &&
-                                     (c->local_spread < (0.01f * 0.01f));
+                        int32_t rk = candidate_rides(c, &t->model, &t->frames, z, p->lik_init_min,
+                                                     CAND_RIDE_M * CAND_RIDE_M);
+                        bool rides = (age_s >= p->new_marker_s) && (rk >= 0);
                         bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
                         if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
+                            if (rk >= 0) {
+                                c->segment = c->seg[rk];
+                                c->local_mean[0] = c->local_mean[rk];
+                            }
                             promote(t, c, j, lost);
                         }
                     }
@@ -517,16 +598,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                 /* a new candidate in a free slot */
                 for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
                     if ((t->cand[k].active == 0U) && (matched[k] == 0U)) {
-                        float lik;
-                        sk_candidate_t *c = &t->cand[k];
-                        c->active = 1U;
-                        c->segment = (uint8_t)sk_segment_ridden(&t->model, &t->frames, z, &lik);
-                        c->frames = 1U;
-                        c->first_us = t_us;
-                        c->local_mean = sk_mat3_tmulv(t->frames.rmat[c->segment],
-                                                      sk_vec3_sub(z, t->frames.pos_m[c->segment]));
-                        c->local_spread = 0.0f;
-                        c->pos_m = z;
+                        candidate_start(&t->cand[k], &t->model, &t->frames, z, t_us);
                         matched[k] = 1U;
                         break;
                     }

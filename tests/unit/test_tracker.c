@@ -701,43 +701,37 @@ static void test_velocity_after_gap(void **state)
     assert_true(sk_vec3_dist(v, want) < 0.01f * sk_vec3_norm(want));
 }
 
-static void test_new_marker(void **state)
+/* A marker the start did not see: the scene's markers (per_seg a segment)
+ * and one more on segment seg at local offset extra_local, hidden until
+ * frame appear and seen from then on (to frame 200). Every other marker keeps
+ * its label throughout; the late one, once labeled, keeps its id. Returns
+ * that id (-100: never labeled) and the frames from its appearance to its
+ * first label in *after. */
+static int16_t run_late_marker(scene_t *sc, uint32_t seg, sk_vec3_t extra_local, uint32_t appear, uint32_t *after)
 {
-    scene_t sc;
     sk_params_t p;
-    uint32_t i, k;
-    const sk_model_t *m = sk_model_human();
-    int32_t th = sk_model_find_segment(m, "thorax");
-    sk_vec3_t extra_local;
+    uint32_t i;
     int16_t new_id = -100;
-    uint32_t appeared = 0, became = 0;
-    (void)state;
-    /* the last marker of the scene is the late one: hidden until frame 40 */
-    scene_make(&sc, m, 2);
-    extra_local = skin_local(m, (uint32_t)th, 0.5f, 3.14159265f / 2.0f + 0.3f);
-    for (k = 0; k < sc.n; k++) {
-        sk_vec3_t d = sk_vec3_sub(sc.local[k], extra_local);
-        /* keep it clear of the other thorax markers */
-        if ((int32_t)sc.seg[k] == th) assert_true(sk_vec3_norm(d) > 0.05f);
-    }
-    sc.seg[sc.n] = (uint32_t)th;
-    sc.local[sc.n] = extra_local;
-    sc.n++;
+    uint32_t appeared, became = 0;
+    const sk_model_t *m = sc->m;
+    sc->seg[sc->n] = seg;
+    sc->local[sc->n] = extra_local;
+    sc->n++;
     default_params(&p);
     {
         /* start() without the late marker */
         sk_pose_t p0;
         uint32_t j;
-        uint64_t hide = (uint64_t)1 << (sc.n - 1U);
+        uint64_t hide = (uint64_t)1 << (sc->n - 1U);
         assert_int_equal(sk_tracker_init(&T, &p, m), SK_OK);
         pose_at(m, 0, &p0);
         assert_int_equal(sk_tracker_set_pose(&T, &p0, m->height_m), SK_OK);
-        frame_at(&sc, 0, hide, &FB);
+        frame_at(sc, 0, hide, &FB);
         assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
-        assert_int_equal(R.n_markers, sc.n - 1U);
+        assert_int_equal(R.n_markers, sc->n - 1U);
         for (j = 0; j < FB.n; j++) id_of[FB.who[j]] = R.label[j];
-        for (i = 1; i < 40; i++) {
-            frame_at(&sc, i, hide, &FB);
+        for (i = 1; i < appear; i++) {
+            frame_at(sc, i, hide, &FB);
             assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
             assert_all_right(&FB, &R, i);
         }
@@ -745,10 +739,10 @@ static void test_new_marker(void **state)
     appeared = i;
     for (; i < 200; i++) {
         uint32_t j;
-        frame_at(&sc, i, 0, &FB);
+        frame_at(sc, i, 0, &FB);
         assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
         for (j = 0; j < FB.n; j++) {
-            if (FB.who[j] == (int32_t)(sc.n - 1U)) {
+            if (FB.who[j] == (int32_t)(sc->n - 1U)) {
                 if (R.label[j] >= 0) {
                     if (new_id < 0) {
                         new_id = R.label[j];
@@ -764,15 +758,80 @@ static void test_new_marker(void **state)
             }
         }
     }
+    *after = became - appeared;
+    return new_id;
+}
+
+static void test_new_marker(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    uint32_t k, after = 0;
+    const sk_model_t *m = sk_model_human();
+    int32_t th = sk_model_find_segment(m, "thorax");
+    sk_vec3_t extra_local;
+    int16_t new_id;
+    (void)state;
+    /* the last marker of the scene is the late one: hidden until frame 40 */
+    scene_make(&sc, m, 2);
+    extra_local = skin_local(m, (uint32_t)th, 0.5f, 3.14159265f / 2.0f + 0.3f);
+    for (k = 0; k < sc.n; k++) {
+        sk_vec3_t d = sk_vec3_sub(sc.local[k], extra_local);
+        /* keep it clear of the other thorax markers */
+        if ((int32_t)sc.seg[k] == th) assert_true(sk_vec3_norm(d) > 0.05f);
+    }
+    new_id = run_late_marker(&sc, (uint32_t)th, extra_local, 40U, &after);
+    default_params(&p);
     assert_true(new_id >= 0);
     assert_int_equal(new_id, (int16_t)(sc.n - 1U)); /* the next id */
     assert_int_equal(R.n_markers, sc.n);
     assert_int_equal(T.count.new_markers, 1);
     assert_int_equal(R.marker_segment[new_id], (uint8_t)th);
     /* not before new_marker_s of persistence, and not much later (within 5 frames) */
-    print_message("new marker after %u frames (new_marker_s %.2f s)\n", became - appeared, (double)p.new_marker_s);
-    assert_true((float)(became - appeared) * 0.01f >= p.new_marker_s - 1e-4f);
-    assert_true((float)(became - appeared) * 0.01f <= p.new_marker_s + 0.05f);
+    print_message("new marker after %u frames (new_marker_s %.2f s)\n", after, (double)p.new_marker_s);
+    assert_true((float)after * 0.01f >= p.new_marker_s - 1e-4f);
+    assert_true((float)after * 0.01f <= p.new_marker_s + 0.05f);
+}
+
+/* A late marker on the shank just below the knee, far enough off the bone
+ * that the thigh (the thicker segment) is its most likely segment when it
+ * appears. It rides the shank, not the thigh (the knee bends +-17 deg), so
+ * the candidate must find that among the segments it follows and become a
+ * shank marker as soon as it has ridden it new_marker_s (a candidate kept on
+ * the thigh alone spreads there and is never promoted). */
+static void test_new_marker_beside_joint(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t p0;
+    float lik;
+    uint32_t after = 0;
+    const sk_model_t *m = sk_model_human();
+    int32_t sh = sk_model_find_segment(m, "l_shank");
+    int32_t th = sk_model_find_segment(m, "l_thigh");
+    sk_vec3_t extra_local;
+    int16_t new_id;
+    (void)state;
+    scene_make(&sc, m, 2);
+    /* behind the knee, 1 cm below it, 2 shank radii off the bone (away from
+     * the knee's axis, so the bending moves it in the thigh's frame); it
+     * appears at frame 75, as the knee bends fastest (0.4 rad in 0.5 s) */
+    extra_local = sk_vec3_add(sk_vec3_scale(m->seg[sh].end_m, 0.02f), sk_vec3(-2.0f * m->seg[sh].radius_m, 0.0f, 0.0f));
+    {
+        /* the premise: at its first frame the thigh is its most likely segment */
+        sk_frames_t fr;
+        sk_vec3_t z;
+        pose_at(m, 75, &p0);
+        assert_int_equal(sk_fk(m, &p0, &fr), SK_OK);
+        z = sk_frames_point(&fr, (uint32_t)sh, extra_local);
+        assert_int_equal(sk_segment_ridden(m, &fr, z, &lik), (uint32_t)th);
+    }
+    new_id = run_late_marker(&sc, (uint32_t)sh, extra_local, 75U, &after);
+    default_params(&p);
+    assert_true(new_id >= 0);
+    assert_int_equal(R.marker_segment[new_id], (uint8_t)sh);
+    print_message("shank marker after %u frames (new_marker_s %.2f s)\n", after, (double)p.new_marker_s);
+    assert_true((float)after * 0.01f <= p.new_marker_s + 0.05f);
 }
 
 /* the same sequence twice (with ghosts, an occlusion and a bad frame) */
@@ -928,6 +987,7 @@ int main(void)
         cmocka_unit_test(test_occlusion),
         cmocka_unit_test(test_velocity_after_gap),
         cmocka_unit_test(test_new_marker),
+        cmocka_unit_test(test_new_marker_beside_joint),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
     };

@@ -152,14 +152,22 @@ typedef struct {
     float rig_spread[1U + SK_ALT_SEGS];
 } sk_marker_t;
 
+/* An unlabeled point followed from frame to frame until it rides a segment
+ * (a new marker) or is a lost one coming back (sk_label_candidates). Its
+ * local statistics are kept on up to SK_CAND_SEGS segments at once: the one
+ * it rides by likelihood when first seen, then the next most likely ones (a
+ * wrist marker between forearm and hand rides only one of them). */
+#define SK_CAND_SEGS 3U
 typedef struct {
     uint8_t active;
-    uint8_t segment;
+    uint8_t segment;                    /* the segment it is promoted on */
+    uint8_t n_seg;
+    uint8_t seg[SK_CAND_SEGS];
     uint16_t frames;
     int64_t first_us;
     sk_vec3_t pos_m;
-    sk_vec3_t local_mean;
-    float local_spread;
+    sk_vec3_t local_mean[SK_CAND_SEGS]; /* mean offset in seg[k]'s frame */
+    float local_spread[SK_CAND_SEGS];   /* mean squared deviation from it */
 } sk_candidate_t;
 
 typedef struct {
