@@ -116,6 +116,14 @@ typedef struct {
 } sk_init_icp_t;
 void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const sk_pose_t *prior);
 
+/* sk_segment.c: appends to list[n..n_max) the segments most likely at z
+ * (likelihood above lik_min, best first, ties by index) that are neither
+ * skip nor already in list[0..n); limbs_only leaves out trunk, neck and head
+ * segments. Returns the new count. (A marker's alternatives, a candidate's
+ * segments.) */
+uint32_t sk_segment_more_likely(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, uint32_t skip, bool limbs_only,
+                                float lik_min, uint8_t *list, uint32_t n, uint32_t n_max);
+
 /* sk_tracker.c: fit targets to the pose with the tracker's solver. */
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
                              sk_solve_info_t *info);

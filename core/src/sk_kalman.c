@@ -56,16 +56,6 @@ void sk_kalman_marker_update(sk_marker_t *mk, const sk_params_t *p, sk_vec3_t lo
  * for a limb marker. */
 #define SK_ALT_LIK_MIN 0.05f
 
-static bool alt_listed(const sk_marker_t *mk, uint32_t n, uint32_t s)
-{
-    bool listed = (s == (uint32_t)mk->segment);
-    uint32_t k;
-    for (k = 0U; (k < n) && (k < SK_ALT_SEGS); k++) {
-        listed = listed || ((uint32_t)mk->alt_seg[k] == s);
-    }
-    return listed;
-}
-
 void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z)
 {
     uint32_t n = 0U;
@@ -81,28 +71,11 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames
             n++;
         }
     }
-    /* then the most likely other segments at z, best first (ties: lowest index) */
-    while (n < SK_ALT_SEGS) {
-        float bl = SK_ALT_LIK_MIN;
-        int32_t bs = -1;
-        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
-            /* trunk, neck and head move nearly as one: two of them that are
-             * not neighbours are no useful pair to tell apart by spread */
-            bool same_body = (m->seg[s].limb_level == 0U) && (m->seg[mk->segment].limb_level == 0U);
-            if (!same_body && !alt_listed(mk, n, s)) {
-                float l = sk_segment_likelihood(m, f, s, z);
-                if (l > bl) {
-                    bl = l;
-                    bs = (int32_t)s;
-                }
-            }
-        }
-        if (bs < 0) {
-            break;
-        }
-        mk->alt_seg[n] = (uint8_t)bs;
-        n++;
-    }
+    /* then the most likely other segments at z, best first (ties: lowest
+     * index); trunk, neck and head move nearly as one: two of them that are
+     * not neighbours are no useful pair to tell apart by spread */
+    n = sk_segment_more_likely(m, f, z, mk->segment, m->seg[mk->segment].limb_level == 0U, SK_ALT_LIK_MIN,
+                               mk->alt_seg, n, SK_ALT_SEGS);
     mk->n_alt = (uint8_t)n;
     for (s = 0U; s < SK_ALT_SEGS; s++) {
         mk->alt_spread[s] = -1.0f;

@@ -342,34 +342,12 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
 static void candidate_start(sk_candidate_t *c, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, int64_t t_us)
 {
     float lik;
-    uint32_t n = 1U;
+    uint32_t n;
     uint32_t k;
     c->active = 1U;
     c->segment = (uint8_t)sk_segment_ridden(m, f, z, &lik);
     c->seg[0] = c->segment;
-    while (n < SK_CAND_SEGS) {
-        int32_t bs = -1;
-        float bl = CAND_ALT_LIK_MIN;
-        uint32_t s;
-        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
-            bool listed = false;
-            for (k = 0U; k < n; k++) {
-                listed = listed || ((uint32_t)c->seg[k] == s);
-            }
-            if (!listed) {
-                float l = sk_segment_likelihood(m, f, s, z);
-                if (l > bl) {
-                    bl = l;
-                    bs = (int32_t)s;
-                }
-            }
-        }
-        if (bs < 0) {
-            break;
-        }
-        c->seg[n] = (uint8_t)bs;
-        n++;
-    }
+    n = sk_segment_more_likely(m, f, z, c->segment, false, CAND_ALT_LIK_MIN, c->seg, 1U, SK_CAND_SEGS);
     c->n_seg = (uint8_t)n;
     for (k = 0U; k < n; k++) {
         uint32_t s = c->seg[k];

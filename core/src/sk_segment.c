@@ -6,6 +6,8 @@
  */
 #include "skeltrack/sk_tracker.h"
 
+#include "sk_internal.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -90,4 +92,35 @@ uint32_t sk_segment_best(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z,
 uint32_t sk_segment_ridden(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, float *lik_out)
 {
     return segment_pick(m, f, z, true, lik_out);
+}
+
+uint32_t sk_segment_more_likely(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, uint32_t skip, bool limbs_only,
+                                float lik_min, uint8_t *list, uint32_t n, uint32_t n_max)
+{
+    uint32_t count = n;
+    while ((count < n_max) && (m != NULL) && (f != NULL) && (list != NULL)) {
+        float bl = lik_min;
+        int32_t bs = -1;
+        uint32_t s;
+        for (s = 0U; (s < m->n_segments) && (s < SK_MAX_SEGMENTS); s++) {
+            bool listed = (s == skip) || (limbs_only && (m->seg[s].limb_level == 0U));
+            uint32_t k;
+            for (k = 0U; k < count; k++) {
+                listed = listed || ((uint32_t)list[k] == s);
+            }
+            if (!listed) {
+                float l = sk_segment_likelihood(m, f, s, z);
+                if (l > bl) {
+                    bl = l;
+                    bs = (int32_t)s;
+                }
+            }
+        }
+        if (bs < 0) {
+            break;
+        }
+        list[count] = (uint8_t)bs;
+        count++;
+    }
+    return count;
 }
