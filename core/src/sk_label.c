@@ -31,7 +31,7 @@
 /* A candidate rides a segment while its offset there spreads less than
  * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
  * follows, it starts over. Segments it follows besides the one it rides by
- * likelihood: likelihood >= CAND_ALT_LIK_MIN when it is first seen. */
+ * likelihood above CAND_ALT_LIK_MIN when it is first seen. */
 #define CAND_RIDE_M 0.01f
 #define CAND_DROP_M 0.02f
 #define CAND_ALT_LIK_MIN 0.05f
@@ -337,7 +337,7 @@ static void candidate_stats(sk_candidate_t *c, const sk_frames_t *f, sk_vec3_t z
 }
 
 /* A candidate starts at z: on the segment z rides (sk_segment_ridden) and
- * the next most likely ones (likelihood >= CAND_ALT_LIK_MIN, best first,
+ * the next most likely ones (likelihood above CAND_ALT_LIK_MIN, best first,
  * ties by index). */
 static void candidate_start(sk_candidate_t *c, const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, int64_t t_us)
 {
