@@ -133,8 +133,12 @@ static int landmarks_place(synth_result_t *out, char *err, size_t errlen)
                 seg[0] = 'r';
             }
             si = sk_model_find_segment(m, seg);
-            if (si < 0 || k >= out->n_markers) {
+            if (si < 0) {
                 snprintf(err, errlen, "--landmarks: model %s has no segment %s", m->name, seg);
+                return -1;
+            }
+            if (k >= out->n_markers) {
+                snprintf(err, errlen, "internal: more landmarks than the %d markers", out->n_markers);
                 return -1;
             }
             sg = &m->seg[si];
@@ -150,8 +154,8 @@ static int landmarks_place(synth_result_t *out, char *err, size_t errlen)
             mk->local_m = sk_vec3_add(sk_vec3_scale(sg->end_m, L->t), sk_vec3_scale(nrm, (float)(L->dist_m * scale)));
             marker_motion(out, mk, sg, d, nrm, &gs);
             snprintf(mk->label, sizeof mk->label, "%s", L->name);
-            if (side == 1 || (L->name[0] == 'L' && L->sided)) {
-                mk->label[0] = side == 1 ? 'R' : 'L';
+            if (side == 1) {
+                mk->label[0] = 'R';
             }
             k++;
         }

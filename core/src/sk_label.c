@@ -360,7 +360,8 @@ static void candidate_start(sk_candidate_t *c, const sk_model_t *m, const sk_fra
 }
 
 /* The segment (index into c->seg) the candidate rides: where z is likely
- * enough (>= lik_min) and its offset spread is below max2. The segment z
+ * enough (>= lik_min; not evaluated when lik_min <= 0) and its offset
+ * spread is below max2. The segment z
  * rides by likelihood when it does (two segments that move as one, thorax
  * and abdomen, ride it both), else the other with the lowest spread; -1
  * when none. */
@@ -371,7 +372,7 @@ static int32_t candidate_rides(const sk_candidate_t *c, const sk_model_t *m, con
     float bs = max2;
     uint32_t k;
     for (k = 0U; (k < c->n_seg) && (k < SK_CAND_SEGS) && (best != 0); k++) {
-        if ((c->local_spread[k] < bs) && (sk_segment_likelihood(m, f, c->seg[k], z) >= lik_min)) {
+        if ((c->local_spread[k] < bs) && ((lik_min <= 0.0f) || (sk_segment_likelihood(m, f, c->seg[k], z) >= lik_min))) {
             bs = c->local_spread[k];
             best = (int32_t)k;
         }

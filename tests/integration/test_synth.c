@@ -593,6 +593,26 @@ static void test_bvh_retarget(void **state)
     synth_result_free(&r);
 }
 
+/* index of the marker labeled name, -1 none */
+static int find_label(const synth_result_t *r, const char *name)
+{
+    int k;
+    for (k = 0; k < r->n_markers; k++) {
+        if (strcmp(r->markers[k].label, name) == 0) return k;
+    }
+    return -1;
+}
+
+/* distance of marker k off its segment's bone line: the local offset minus its part along the bone */
+static float off_bone(const synth_result_t *r, int k)
+{
+    const sk_segment_t *sg = &r->model.seg[r->markers[k].segment];
+    sk_vec3_t d;
+    sk_vec3_t l = r->markers[k].local_m;
+    assert_int_equal(sk_vec3_normalize(sg->end_m, &d), SK_OK);
+    return sk_vec3_norm(sk_vec3_sub(l, sk_vec3_scale(d, sk_vec3_dot(l, d))));
+}
+
 /* --girth: every marker sits that many times its segment radius off the
  * bone (the same random placement otherwise), and a value out of range is
  * refused. */
@@ -612,13 +632,10 @@ static void test_girth(void **state)
     assert_int_equal(a.n_markers, b.n_markers);
     for (k = 0; k < a.n_markers; k++) {
         const sk_segment_t *sg = &a.model.seg[a.markers[k].segment];
-        sk_vec3_t d;
         float ra, rb;
         assert_int_equal(a.markers[k].segment, b.markers[k].segment);
-        assert_int_equal(sk_vec3_normalize(sg->end_m, &d), SK_OK);
-        /* distance off the bone line: the local offset minus its part along the bone */
-        ra = sk_vec3_norm(sk_vec3_sub(a.markers[k].local_m, sk_vec3_scale(d, sk_vec3_dot(a.markers[k].local_m, d))));
-        rb = sk_vec3_norm(sk_vec3_sub(b.markers[k].local_m, sk_vec3_scale(d, sk_vec3_dot(b.markers[k].local_m, d))));
+        ra = off_bone(&a, k);
+        rb = off_bone(&b, k);
         assert_true(ra > 0.8f * sg->radius_m && ra < 1.2f * sg->radius_m);
         assert_true(fabsf(rb - 1.3f * ra) < 1.0e-4f);
     }
@@ -634,24 +651,6 @@ static void test_girth(void **state)
 /* --landmarks: the 39 markers of a full-body protocol, each at its site;
  * the right side mirrors the left, the distances scale with height and
  * build, and bony sites sit nearer the bone than the segment's radius */
-static int find_label(const synth_result_t *r, const char *name)
-{
-    int k;
-    for (k = 0; k < r->n_markers; k++) {
-        if (strcmp(r->markers[k].label, name) == 0) return k;
-    }
-    return -1;
-}
-
-static float off_bone(const synth_result_t *r, int k)
-{
-    const sk_segment_t *sg = &r->model.seg[r->markers[k].segment];
-    sk_vec3_t d;
-    sk_vec3_t l = r->markers[k].local_m;
-    assert_int_equal(sk_vec3_normalize(sg->end_m, &d), SK_OK);
-    return sk_vec3_norm(sk_vec3_sub(l, sk_vec3_scale(d, sk_vec3_dot(l, d))));
-}
-
 static void test_landmarks(void **state)
 {
     synth_params_t p;
