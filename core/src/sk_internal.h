@@ -37,6 +37,11 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
  * shift_out, the predictions are first moved by the common shift of the
  * cloud (centroids, then translation ICP), which is returned. */
 uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out);
+/* Limb re-acquisition: clear the labels of the active markers on the
+ * segments flagged in in_sub (SK_MAX_SEGMENTS entries), then label them from
+ * their positions on t->frames within gate_m, on points no other marker
+ * holds; returns the labels made. */
+uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m);
 /* largest common shift the re-acquisition follows (a capture volume) */
 #define SK_REACQ_SHIFT_MAX_M 50.0f
 /* Exchange stage-1 labels of nearby markers on different segments when the

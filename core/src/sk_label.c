@@ -256,6 +256,29 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
     return assign_gated(t, pred, gate, n_rows);
 }
 
+uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
+{
+    uint32_t n_rows = 0U;
+    uint32_t m;
+    sk_vec3_t *pred = t->iw.pred;
+    float *gate = t->iw.gate;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if ((mk->active != 0U) && (in_sub[mk->segment] != 0U)) {
+            int16_t o = t->marker_obs[m];
+            if (o >= 0) {
+                t->obs_label[o] = SK_LABEL_NONE;
+                t->marker_obs[m] = -1;
+            }
+            pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
+            gate[n_rows] = gate_m;
+            t->rows[n_rows] = (int16_t)m;
+            n_rows++;
+        }
+    }
+    return assign_gated(t, pred, gate, n_rows);
+}
+
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
 {
     uint32_t n_rows = 0U;

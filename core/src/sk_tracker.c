@@ -14,6 +14,20 @@
 /* ICP passes and headings of the re-acquisition */
 #define SK_REACQ_ITER 4U
 #define SK_REACQ_YAWS 8U
+/* Limb re-acquisition (docs/algorithms.md 3.1b): a limb with at least
+ * SK_LIMB_MIN_ACTIVE active markers and none labeled, tried from
+ * SK_LIMB_STARTS rotations of its top joint with SK_LIMB_ITER shrinking
+ * gates; kept when every one of its active markers is found within
+ * gate_skel_m at SK_LIMB_RMS_M RMS at most and the rest of the body's RMS
+ * rises by less than SK_LIMB_REST_M (in quadrature). Points further than the
+ * limb's length plus SK_LIMB_PAD_M from its top joint are not counted. */
+#define SK_LIMB_MIN_ACTIVE 3U
+#define SK_LIMB_STARTS 7U
+#define SK_LIMB_ITER 4U
+#define SK_LIMB_RMS_M 0.006f
+#define SK_LIMB_REST_M 0.003f
+#define SK_LIMB_PAD_M 0.15f
+#define SK_LIMB_PARENT_LABELS 2U
 #define SK_PI_F 3.14159265358979f
 
 static void params_fill(sk_params_t *p)
@@ -776,6 +790,207 @@ static void refine_size(sk_tracker_t *t, uint32_t n_tg)
     }
 }
 
+/* in_sub[a] = 1 for segment s and every segment below it. */
+static void subtree_of(const sk_model_t *m, uint32_t s, uint8_t in_sub[SK_MAX_SEGMENTS])
+{
+    uint32_t a;
+    for (a = 0U; a < SK_MAX_SEGMENTS; a++) {
+        in_sub[a] = 0U;
+    }
+    for (a = 0U; a < m->n_segments; a++) {
+        uint32_t b = a;
+        uint32_t k;
+        bool up = true;
+        /* walk up from a until s, or the root */
+        for (k = 0U; (k < SK_MAX_SEGMENTS) && up; k++) {
+            if (b == s) {
+                in_sub[a] = 1U;
+                up = false;
+            } else if ((b == 0U) || (m->seg[b].parent < 0)) {
+                up = false;
+            } else {
+                b = (uint32_t)m->seg[b].parent;
+            }
+        }
+    }
+}
+
+/* Mean squared residual of the labeled markers inside (or outside) the
+ * flagged segments at t->frames; 0 when there are none. */
+static float labels_msr(const sk_tracker_t *t, const uint8_t *in_sub, bool inside)
+{
+    uint32_t m;
+    uint32_t n = 0U;
+    float sum = 0.0f;
+    for (m = 0U; m < t->n_markers; m++) {
+        int16_t o = t->marker_obs[m];
+        if ((o >= 0) && ((in_sub[t->marker[m].segment] != 0U) == inside)) {
+            sum += sk_vec3_dist2(sk_frames_point(&t->frames, t->marker[m].segment, t->marker[m].off_m), t->obs[o]);
+            n++;
+        }
+    }
+    return (n > 0U) ? (sum / (float)n) : 0.0f;
+}
+
+/* Unlabeled valid points within the limb's reach of its top joint s. */
+static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, const uint8_t *in_sub)
+{
+    float reach = SK_LIMB_PAD_M;
+    uint32_t a;
+    uint32_t n = 0U;
+    for (a = 0U; a < t->model.n_segments; a++) {
+        if (in_sub[a] != 0U) {
+            reach += sk_vec3_norm(t->model.seg[a].end_m);
+        }
+    }
+    for (a = 0U; a < t->n_valid; a++) {
+        if ((t->obs_state[a] == SK_OBS_VALID) && (t->obs_label[a] == SK_LABEL_NONE) &&
+            (sk_vec3_dist2(t->obs[a], t->frames.pos_m[s]) < (reach * reach))) {
+            n++;
+        }
+    }
+    return n;
+}
+
+/* One start of the limb search: ICP of the limb's markers (shrinking gates,
+ * unlabeled points only) with the whole body solved each time, the other
+ * labels held. A start stops once fewer than `need` are found at the second
+ * gate or later. Leaves the pose in t->pose; returns the limb's markers found
+ * at gate_skel_m, their mean squared residual in *msr. */
+static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t *start, uint32_t need, float *msr)
+{
+    static const float gates_m[SK_LIMB_ITER] = {0.25f, 0.15f, 0.10f, 0.07f};
+    sk_solve_info_t info;
+    sk_pose_t prior;
+    uint32_t it;
+    uint32_t made;
+    t->pose = *start;
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    for (it = 0U; it < SK_LIMB_ITER; it++) {
+        uint32_t n_tg;
+        made = sk_label_subtree(t, in_sub, gates_m[it]);
+        if ((made < 2U) || ((it > 0U) && (made < need))) {
+            break;
+        }
+        n_tg = collect_targets(t);
+        prior = t->pose;
+        if (sk_tracker_solve(t, n_tg, &t->pose, &prior, &info) != SK_OK) {
+            t->pose = prior;
+            (void)sk_fk(&t->model, &t->pose, &t->frames);
+        }
+    }
+    made = sk_label_subtree(t, in_sub, t->params.gate_skel_m);
+    *msr = labels_msr(t, in_sub, true);
+    return made;
+}
+
+/* Search limb s (its markers in_sub, n_act of them active) from the solved
+ * pose: the pose as it is, then its top joint turned by +-90 degrees about
+ * each world axis. Returns true, with the pose and labels set, when the
+ * best start finds every active marker of the limb (see SK_LIMB_*); else
+ * the pose and the labels are as they were. */
+static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint32_t n_act)
+{
+    sk_pose_t base = t->pose;
+    sk_pose_t best = t->pose;
+    uint32_t best_made = 0U;
+    float best_msr = 0.0f;
+    float rest0 = labels_msr(t, in_sub, false);
+    uint32_t k;
+    bool kept;
+    for (k = 0U; k < SK_LIMB_STARTS; k++) {
+        sk_pose_t st = base;
+        float msr = 0.0f;
+        uint32_t made;
+        if (k > 0U) {
+            uint32_t axis = (k - 1U) / 2U;
+            sk_vec3_t ax = sk_vec3((axis == 0U) ? 1.0f : 0.0f, (axis == 1U) ? 1.0f : 0.0f, (axis == 2U) ? 1.0f : 0.0f);
+            float right = 0.5f * SK_PI_F;
+            float ang = ((k % 2U) == 1U) ? right : -right;
+            (void)sk_quat_normalize(sk_quat_mul(sk_quat_from_axis_angle(ax, ang), base.q[s]), &st.q[s]);
+        }
+        made = limb_try(t, in_sub, &st, n_act, &msr);
+        if (pose_is_finite(t) &&
+            ((made > best_made) || ((made == best_made) && (made > 0U) && (msr < best_msr)))) {
+            best_made = made;
+            best_msr = msr;
+            best = t->pose;
+        }
+    }
+    t->pose = best;
+    (void)sk_fk(&t->model, &t->pose, &t->frames);
+    (void)sk_label_subtree(t, in_sub, t->params.gate_skel_m);
+    kept = (best_made >= n_act) && (best_msr < (SK_LIMB_RMS_M * SK_LIMB_RMS_M)) &&
+           (labels_msr(t, in_sub, false) < (rest0 + (SK_LIMB_REST_M * SK_LIMB_REST_M)));
+    if (!kept) {
+        uint32_t m;
+        t->pose = base;
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
+        for (m = 0U; m < t->n_markers; m++) {
+            int16_t o = t->marker_obs[m];
+            if ((o >= 0) && (in_sub[t->marker[m].segment] != 0U)) {
+                t->obs_label[o] = SK_LABEL_NONE;
+                t->marker_obs[m] = -1;
+            }
+        }
+    }
+    return kept;
+}
+
+/* Limb re-acquisition [skeltrack] (docs/algorithms.md 3.1b): after the
+ * solve, a limb (a segment and everything below it) that has at least
+ * SK_LIMB_MIN_ACTIVE active markers, none of them labeled, while its parent
+ * still holds labels, was left behind by the body (held by the prior since,
+ * section 5.7) and the skeleton stage cannot find it. It is searched for
+ * among the unlabeled points (limb_search). A limb found keeps its new
+ * rotations as if it had not moved (no velocity from the jump), and its
+ * markers count as not seen in the last frame. */
+static void limb_reacquire(sk_tracker_t *t)
+{
+    uint8_t lab[SK_MAX_SEGMENTS];
+    uint8_t act[SK_MAX_SEGMENTS];
+    uint8_t own[SK_MAX_SEGMENTS];
+    uint32_t s;
+    uint32_t m;
+    for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+        lab[s] = 0U;
+        act[s] = 0U;
+        own[s] = 0U;
+    }
+    for (m = 0U; m < t->n_markers; m++) {
+        if (t->marker[m].active != 0U) {
+            count_up_chain(t, t->marker[m].segment, act);
+            if (t->marker_obs[m] >= 0) {
+                count_up_chain(t, t->marker[m].segment, lab);
+                if (own[t->marker[m].segment] < 255U) {
+                    own[t->marker[m].segment]++;
+                }
+            }
+        }
+    }
+    for (s = 1U; s < t->model.n_segments; s++) {
+        int32_t p = t->model.seg[s].parent;
+        if ((p >= 0) && (lab[s] == 0U) && (act[s] >= SK_LIMB_MIN_ACTIVE) && (own[p] >= SK_LIMB_PARENT_LABELS)) {
+            uint8_t in_sub[SK_MAX_SEGMENTS];
+            subtree_of(&t->model, s, in_sub);
+            if ((limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE) && limb_search(t, s, in_sub, act[s])) {
+                uint32_t a;
+                for (a = 0U; a < t->model.n_segments; a++) {
+                    if (in_sub[a] != 0U) {
+                        t->pose_prev.q[a] = t->pose.q[a];
+                    }
+                }
+                for (m = 0U; m < t->n_markers; m++) {
+                    if (in_sub[t->marker[m].segment] != 0U) {
+                        t->marker[m].seen_last = 0U;
+                    }
+                }
+                t->count.limbs_reacquired++;
+            }
+        }
+    }
+}
+
 static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
 {
     sk_solve_info_t info;
@@ -843,6 +1058,10 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
         pose_ok = false;
     } else {
         /* converged */
+    }
+    if (pose_ok) {
+        /* limbs left behind, from the unlabeled points */
+        limb_reacquire(t);
     }
     /* new markers from persistent ghosts on the body */
     sk_label_candidates(t, t_us);

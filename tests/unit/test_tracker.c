@@ -834,6 +834,74 @@ static void test_new_marker_beside_joint(void **state)
     assert_true((float)after * 0.01f <= p.new_marker_s + 0.05f);
 }
 
+/* A limb left behind: the left forearm and hand (6 markers) are hidden for
+ * 0.3 s while the elbow bends 0.9 rad further (the hand moves about 25 cm);
+ * the upper arm stays in view. The tracker held the hidden limb where it
+ * was, so its markers come back far outside the skeleton stage's gates. The
+ * limb re-acquisition finds it among the unlabeled points on the first
+ * frame back: every label is right from then on, no new marker is made. */
+static void lost_limb_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    pose_at(m, i, p);
+    if (i >= 30U) {
+        int32_t fa = sk_model_find_segment(m, "l_forearm");
+        sk_quat_t bend = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), -0.9f);
+        assert_true(fa >= 0);
+        p->q[fa] = sk_quat_mul(p->q[fa], bend);
+    }
+}
+
+static void test_lost_limb(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t pose;
+    uint32_t i, k;
+    uint64_t hidden = 0;
+    float far = 0.0f;
+    const sk_model_t *m = sk_model_human();
+    int32_t fa = sk_model_find_segment(m, "l_forearm");
+    int32_t ha = sk_model_find_segment(m, "l_hand");
+    (void)state;
+    scene_make(&sc, m, 3);
+    for (k = 0; k < sc.n; k++)
+        if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) hidden |= (uint64_t)1 << k;
+    default_params(&p);
+    start(&sc, &p);
+    for (i = 1; i < 30; i++) step_clean(&sc, i);
+    for (; i < 60; i++) {
+        lost_limb_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, hidden, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_all_right(&FB, &R, i);
+    }
+    {
+        /* the premise: the held limb's markers are far from their points */
+        sk_frames_t f;
+        lost_limb_pose(m, i, &pose);
+        assert_int_equal(sk_fk(m, &pose, &f), SK_OK);
+        for (k = 0; k < sc.n; k++) {
+            if ((hidden >> k) & 1U) {
+                const sk_marker_t *mk = &T.marker[id_of[k]];
+                float d = sk_vec3_dist(sk_frames_point(&T.frames, mk->segment, mk->off_m),
+                                       sk_frames_point(&f, sc.seg[k], sc.local[k]));
+                far = (d > far) ? d : far;
+            }
+        }
+        print_message("held limb: markers up to %.3f m from their points\n", (double)far);
+        assert_true(far > 2.0f * p.gate_skel_wide_m);
+    }
+    for (k = 0; k < 40; k++, i++) {
+        lost_limb_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_all_right(&FB, &R, i);
+    }
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+    assert_int_equal(R.n_markers, sc.n);
+}
+
 /* the same sequence twice (with ghosts, an occlusion and a bad frame) */
 static void run_sequence(sk_tracker_t *t, sk_result_t *out, int16_t *labels, sk_pose_t *poses, uint32_t nf)
 {
@@ -988,6 +1056,7 @@ int main(void)
         cmocka_unit_test(test_velocity_after_gap),
         cmocka_unit_test(test_new_marker),
         cmocka_unit_test(test_new_marker_beside_joint),
+        cmocka_unit_test(test_lost_limb),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
     };
