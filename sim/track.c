@@ -325,6 +325,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_int(&j, "labels_released", s->counters.labels_released);
     json_int(&j, "reacquired", s->counters.reacquired);
     json_int(&j, "limbs_reacquired", s->counters.limbs_reacquired);
+    json_int(&j, "limb_searches", s->counters.limb_searches);
     json_int(&j, "innovations_rejected", s->counters.innovations_rejected);
     json_int(&j, "cloud_shifts_followed", s->counters.shifts);
     json_int(&j, "capacity_frames", s->counters.capacity_frames);

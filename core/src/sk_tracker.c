@@ -898,6 +898,7 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     float rest0 = labels_msr(t, in_sub, false);
     uint32_t k;
     bool kept;
+    t->count.limb_searches++;
     for (k = 0U; k < SK_LIMB_STARTS; k++) {
         sk_pose_t st = base;
         float msr = 0.0f;

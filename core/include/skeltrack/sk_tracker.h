@@ -194,6 +194,7 @@ typedef struct {
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
     uint32_t reacquisitions;   /* frames where the body was found again by ICP of the skeleton */
     uint32_t limbs_reacquired; /* lost limbs found again by ICP of their joints */
+    uint32_t limb_searches;    /* searches for a lost limb (found or not) */
     uint32_t innovations_rejected; /* offset updates skipped as implausible */
 } sk_counters_t;
 
