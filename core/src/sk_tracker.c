@@ -28,6 +28,12 @@
 #define SK_LIMB_REST_M 0.003f
 #define SK_LIMB_PAD_M 0.15f
 #define SK_LIMB_PARENT_LABELS 2U
+/* A limb searched for in vain is not searched again for SK_LIMB_RETRY_US;
+ * the solves of a search's passes stop after SK_LIMB_SOLVE_ITER iterations
+ * (each pass relabels). Both bound the cost; chosen on the limb-loss tuning
+ * sets (docs/algorithms.md 3.1b). */
+#define SK_LIMB_RETRY_US 50000
+#define SK_LIMB_SOLVE_ITER 5U
 #define SK_PI_F 3.14159265358979f
 
 static void params_fill(sk_params_t *p)
@@ -136,6 +142,9 @@ void sk_tracker_reset(sk_tracker_t *t)
         t->cost_level = 0.0f;
         for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
             t->cand[k].active = 0U;
+        }
+        for (k = 0U; k < SK_MAX_SEGMENTS; k++) {
+            t->limb_next_us[k] = 0;
         }
     }
 }
@@ -861,9 +870,12 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
 {
     static const float gates_m[SK_LIMB_ITER] = {0.25f, 0.15f, 0.10f, 0.07f};
     sk_solve_info_t info;
+    sk_solve_params_t sp = t->params.solve;
+    sk_status_t st;
     sk_pose_t prior;
     uint32_t it;
     uint32_t made;
+    sp.max_iter = (sp.max_iter < SK_LIMB_SOLVE_ITER) ? sp.max_iter : SK_LIMB_SOLVE_ITER;
     t->pose = *start;
     (void)sk_fk(&t->model, &t->pose, &t->frames);
     for (it = 0U; it < SK_LIMB_ITER; it++) {
@@ -874,10 +886,12 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
         }
         n_tg = collect_targets(t);
         prior = t->pose;
-        if (sk_tracker_solve(t, n_tg, &t->pose, &prior, &info) != SK_OK) {
+        st = sk_solve_pose(&t->model, &sp, t->tg, n_tg, &prior, &t->pose, &t->sw, &info);
+        if ((st != SK_OK) && (st != SK_E_NOCONV)) {
+            /* capped is fine here (the next pass relabels); refused is not */
             t->pose = prior;
-            (void)sk_fk(&t->model, &t->pose, &t->frames);
         }
+        (void)sk_fk(&t->model, &t->pose, &t->frames);
     }
     made = sk_label_subtree(t, in_sub, t->params.gate_skel_m);
     *msr = labels_msr(t, in_sub, true);
@@ -974,7 +988,13 @@ static void limb_reacquire(sk_tracker_t *t)
         if ((p >= 0) && (lab[s] == 0U) && (act[s] >= SK_LIMB_MIN_ACTIVE) && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
             subtree_of(&t->model, s, in_sub);
-            if ((limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE) && limb_search(t, s, in_sub, act[s])) {
+            if (t->t_prev_us < t->limb_next_us[s]) {
+                /* searched for in vain a moment ago */
+            } else if (limb_points(t, s, in_sub) < SK_LIMB_MIN_ACTIVE) {
+                /* nothing to find it among */
+            } else if (!limb_search(t, s, in_sub, act[s])) {
+                t->limb_next_us[s] = t->t_prev_us + SK_LIMB_RETRY_US;
+            } else {
                 uint32_t a;
                 for (a = 0U; a < t->model.n_segments; a++) {
                     if (in_sub[a] != 0U) {

@@ -858,6 +858,7 @@ static void test_lost_limb(void **state)
     sk_pose_t pose;
     uint32_t i, k;
     uint64_t hidden = 0;
+    uint32_t searches;
     float far = 0.0f;
     const sk_model_t *m = sk_model_human();
     int32_t fa = sk_model_find_segment(m, "l_forearm");
@@ -869,12 +870,29 @@ static void test_lost_limb(void **state)
     default_params(&p);
     start(&sc, &p);
     for (i = 1; i < 30; i++) step_clean(&sc, i);
+    searches = T.count.limb_searches;
     for (; i < 60; i++) {
+        sk_frames_t f;
         lost_limb_pose(m, i, &pose);
         frame_of_pose(&sc, &pose, i, hidden, &FB);
+        if (i >= 40U) {
+            /* three ghosts in the hidden limb's reach, 20-25 cm off it: a
+             * search runs (they are points to search among) and fails */
+            assert_int_equal(sk_fk(m, &pose, &f), SK_OK);
+            frame_add(&FB, sk_vec3_add(f.pos_m[fa], sk_vec3(0.20f, 0.15f, 0.0f)), -1);
+            frame_add(&FB, sk_vec3_add(f.pos_m[fa], sk_vec3(0.20f, -0.15f, 0.0f)), -1);
+            frame_add(&FB, sk_vec3_add(f.pos_m[fa], sk_vec3(0.25f, 0.0f, 0.10f)), -1);
+        }
         assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
         assert_all_right(&FB, &R, i);
     }
+    /* while the limb was hidden without points near it, no search; with the
+     * ghosts, 0.2 s: one every SK_LIMB_RETRY_US (50 ms) at most */
+    searches = T.count.limb_searches - searches;
+    print_message("searches while hidden: %u\n", searches);
+    assert_true(searches >= 2U);
+    assert_true(searches <= 4U);
+    assert_int_equal(T.count.limbs_reacquired, 0);
     {
         /* the premise: the held limb's markers are far from their points */
         sk_frames_t f;

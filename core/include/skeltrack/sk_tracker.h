@@ -262,6 +262,7 @@ typedef struct {
     float size_elapsed_s;        /* time into this round */
     uint32_t size_round;         /* rounds done since the start */
     sk_vec3_t size_u[SK_MAX_SEGMENTS]; /* each segment's origin less the root's at the start, in its frame */
+    int64_t limb_next_us[SK_MAX_SEGMENTS]; /* a limb searched for in vain is not searched again before this time */
     sk_counters_t count;
     /* per-frame work */
     uint32_t n_valid;
