@@ -955,9 +955,10 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
 /* Limb re-acquisition [skeltrack] (docs/algorithms.md 3.1b): after the
  * solve, a limb (a segment and everything below it) that has at least
  * SK_LIMB_MIN_ACTIVE active markers, none of them labeled, while its parent
- * still holds labels, was left behind by the body (held by the prior since,
- * section 5.7) and the skeleton stage cannot find it. It is searched for
- * among the unlabeled points (limb_search). A limb found keeps its new
+ * segment holds SK_LIMB_PARENT_LABELS labels of its own, was left behind by
+ * the body (held by the prior since, section 5.7) and the skeleton stage
+ * cannot find it. It is searched for among the unlabeled points
+ * (limb_search), at most once per SK_LIMB_RETRY_US. A limb found keeps its new
  * rotations as if it had not moved (no velocity from the jump), and its
  * markers count as not seen in the last frame. */
 static void limb_reacquire(sk_tracker_t *t)
