@@ -20,6 +20,8 @@ static void usage(FILE *f)
             "  --seed N          seed of every random choice (default 1)\n"
             "  --motion NAME     sheep: mixed stand walk trot turn graze headup headshake stopstart\n"
             "                    human: mixed tpose apose stand walk sit jump arms (default mixed)\n"
+            "                    other quadruped model files: mixed walk trot bound stand (a\n"
+            "                    generic gait on a treadmill, docs/synthetic.md)\n"
             "  --motion-bvh FILE drive the human model from a BVH capture (CMU skeleton)\n"
             "  --height M        subject height (default: model height +-15 %% from the seed)\n"
             "  --markers K       markers freely placed (sheep 36, human 41)\n"

@@ -13,6 +13,7 @@
  */
 #define _POSIX_C_SOURCE 200809L
 #include "posedb_build.h"
+#include "gait.h"
 
 #include <errno.h>
 #include <math.h>
@@ -477,74 +478,16 @@ void posedb_default_path(const char *model_name, char *buf, size_t n)
 /* ---- any model: poses within the joint limits, a generic quadruped gait -- */
 
 /* splitmix64: a small seeded generator of the host builder. */
-static uint64_t gen_next(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-}
-
-static double gen_uniform(uint64_t *s)
-{
-    return (double)(gen_next(s) >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double gen_range(uint64_t *s, double a, double b)
-{
-    return a + (b - a) * gen_uniform(s);
-}
-
-/* A component's limits, a free one (|limit| >= SK_LIMIT_FREE_RAD) as +-free_rad. */
-static void comp_limits(float lo, float hi, double free_rad, double *a, double *b)
-{
-    *a = (fabsf(lo) >= SK_LIMIT_FREE_RAD) ? -free_rad : (double)lo;
-    *b = (fabsf(hi) >= SK_LIMIT_FREE_RAD) ? free_rad : (double)hi;
-    if (*a > 0.0) *a = 0.0; /* the rest pose (0) is always inside */
-    if (*b < 0.0) *b = 0.0;
-}
-
-static float vget(sk_vec3_t v, int k)
-{
-    return k == 0 ? v.x : k == 1 ? v.y : v.z;
-}
-
-/* Root on the floor: the lowest bone point of the pose at z = 0. */
-static int floor_pose(const sk_model_t *m, sk_pose_t *pose)
-{
-    static sk_frames_t fr;
-    uint32_t s;
-    double zmin = 1e9;
-    if (sk_fk(m, pose, &fr) != SK_OK) return -1;
-    for (s = 0; s < m->n_segments; s++) {
-        sk_vec3_t a, b;
-        sk_frames_bone(m, &fr, s, &a, &b);
-        if (a.z < zmin) zmin = a.z;
-        if (b.z < zmin) zmin = b.z;
-    }
-    pose->root_m.x = 0.0f;
-    pose->root_m.y = 0.0f;
-    pose->root_m.z = (float)(pose->root_m.z - zmin);
-    return 0;
-}
-
 /* The pose, root put on the floor, into the database; a pose whose forward
  * kinematics fail is skipped (0). -1 and err: out of memory. */
 static int add_floored(pdbb_t *b, const sk_model_t *m, sk_pose_t *pose, char *err, size_t errlen)
 {
-    if (floor_pose(m, pose) != 0) return 0;
+    if (gait_floor_pose(m, pose) != 0) return 0;
     if (pdbb_add(b, m, pose) < 0) {
         sim_err(err, errlen, "out of memory");
         return -1;
     }
     return 0;
-}
-
-/* Local rotation of segment s from a rotation vector, clamped into its limits. */
-static sk_quat_t limited(const sk_model_t *m, uint32_t s, sk_vec3_t rv)
-{
-    (void)sk_model_clamp_rotvec(m, s, &rv);
-    return sk_quat_from_rotvec(rv);
 }
 
 int pdbb_add_limits(pdbb_t *b, long n, uint64_t seed, char *err, size_t errlen)
@@ -556,7 +499,7 @@ int pdbb_add_limits(pdbb_t *b, long n, uint64_t seed, char *err, size_t errlen)
         sk_pose_t pose;
         uint32_t s;
         /* a spread per pose: near the rest pose as often as near the limits */
-        double frac = gen_range(&g, 0.1, 1.0);
+        double frac = gait_rng_range(&g, 0.1, 1.0);
         sk_pose_rest(m, &pose);
         for (s = 0; s < m->n_segments; s++) {
             double v[3];
@@ -564,34 +507,16 @@ int pdbb_add_limits(pdbb_t *b, long n, uint64_t seed, char *err, size_t errlen)
             for (k = 0; k < 3; k++) {
                 double lo, hi;
                 /* the root: tilt only (its heading is not stored) */
-                comp_limits(vget(m->seg[s].lim_lo_rad, k), vget(m->seg[s].lim_hi_rad, k), s == 0 ? 0.35 : 0.5, &lo, &hi);
+                gait_comp_limits(gait_vget(m->seg[s].lim_lo_rad, k), gait_vget(m->seg[s].lim_hi_rad, k), s == 0 ? 0.35 : 0.5, &lo, &hi);
                 if (s == 0) {
                     lo = k == 2 ? 0.0 : -0.35;
                     hi = k == 2 ? 0.0 : 0.35;
                 }
-                v[k] = gen_range(&g, frac * lo, frac * hi);
+                v[k] = gait_rng_range(&g, frac * lo, frac * hi);
             }
-            pose.q[s] = limited(m, s, sk_vec3((float)v[0], (float)v[1], (float)v[2]));
+            pose.q[s] = gait_limited(m, s, sk_vec3((float)v[0], (float)v[1], (float)v[2]));
         }
         if (add_floored(b, m, &pose, err, errlen) < 0) return -1;
-    }
-    return 0;
-}
-
-/* Phase offsets (fraction of a stride) of the legs: left hind, left fore,
- * right hind, right fore. */
-static int gait_phases(const char *kind, double ph[4], double *duty)
-{
-    if (!strcmp(kind, "walk")) { /* lateral sequence */
-        ph[0] = 0.0; ph[1] = 0.25; ph[2] = 0.5; ph[3] = 0.75; *duty = 0.65;
-    } else if (!strcmp(kind, "trot")) { /* diagonal pairs */
-        ph[0] = 0.0; ph[3] = 0.0; ph[1] = 0.5; ph[2] = 0.5; *duty = 0.5;
-    } else if (!strcmp(kind, "bound")) { /* hind pair, fore pair */
-        ph[0] = 0.0; ph[2] = 0.0; ph[1] = 0.5; ph[3] = 0.5; *duty = 0.4;
-    } else if (!strcmp(kind, "stand")) {
-        ph[0] = ph[1] = ph[2] = ph[3] = 0.0; *duty = 1.0;
-    } else {
-        return -1;
     }
     return 0;
 }
@@ -600,85 +525,21 @@ int pdbb_add_gait(pdbb_t *b, const char *kind, uint64_t seed, double seconds, do
                   size_t errlen)
 {
     const sk_model_t *m = &b->model;
-    uint64_t g = seed * 0x9E3779B97F4A7C15ULL + 0x6A17ULL;
-    double ph[4], duty, stride_hz, amp[4], stance[4][4], head_p = 0.0, head_y = 0.0, spine_p = 0.0;
+    gait_gen_t G;
     double rate = rate_hz > 0.0 ? rate_hz : 100.0;
     long f, nf;
-    int k;
     if (m->body != (uint32_t)SK_BODY_QUADRUPED) {
         sim_err(err, errlen, "--from-gait needs a quadruped model (body quadruped)");
         return -1;
     }
-    if (gait_phases(kind, ph, &duty) != 0) {
-        sim_err(err, errlen, "unknown gait '%s' (walk, trot, bound, stand)", kind);
-        return -1;
-    }
-    stride_hz = gen_range(&g, 1.0, 4.0);
-    for (k = 0; k < 4; k++) amp[k] = gen_range(&g, 0.5, 1.2); /* per level: trunk, 1, 2, 3 */
-    for (k = 0; k < 16; k++) stance[k / 4][k % 4] = gen_range(&g, -0.3, 0.3);
+    if (gait_init(&G, m, kind, seed, err, errlen) != 0) return -1;
     nf = (long)(seconds * rate);
     if (nf < 1) nf = 1;
     for (f = 0; f < nf; f++) {
         sk_pose_t pose;
-        uint32_t s;
         double t = (double)f / rate;
-        double body = 2.0 * 3.14159265358979 * stride_hz * t;
         b->cur_t = t;
-        /* head and spine wander slowly (looking about, sniffing, grazing) */
-        head_p += gen_range(&g, -0.02, 0.02) - 0.01 * head_p;
-        head_y += gen_range(&g, -0.02, 0.02) - 0.01 * head_y;
-        spine_p += gen_range(&g, -0.01, 0.01) - 0.01 * spine_p;
-        if (duty >= 1.0) {
-            for (k = 0; k < 16; k++) {
-                double *o = &stance[k / 4][k % 4];
-                *o += gen_range(&g, -0.01, 0.01);
-                *o = *o < -0.4 ? -0.4 : *o > 0.4 ? 0.4 : *o;
-            }
-        }
-        sk_pose_rest(m, &pose);
-        for (s = 0; s < m->n_segments; s++) {
-            const sk_segment_t *sg = &m->seg[s];
-            double lo[3], hi[3];
-            double rv[3] = {0.0, 0.0, 0.0};
-            int c;
-            for (c = 0; c < 3; c++) comp_limits(vget(sg->lim_lo_rad, c), vget(sg->lim_hi_rad, c), 0.5, &lo[c], &hi[c]);
-            if (s == 0) {
-                rv[1] = 0.05 * amp[0] * sin(2.0 * body); /* pitch bob */
-                rv[0] = 0.03 * amp[0] * sin(body);       /* roll */
-            } else if (sg->role == SK_ROLE_FORELIMB || sg->role == SK_ROLE_HINDLIMB) {
-                int leg = (sg->role == SK_ROLE_HINDLIMB ? 0 : 1) + (sg->side < 0 ? 2 : 0);
-                double p = fmod(t * stride_hz + ph[leg], 1.0);
-                double swing = duty < 1.0 && p >= duty ? sin(3.14159265358979 * (p - duty) / (1.0 - duty)) : 0.0;
-                /* protraction during swing, retraction during stance: a
-                 * saw-tooth between -1 and 1 */
-                double pro = duty < 1.0 ? (p < duty ? 1.0 - 2.0 * p / duty : -1.0 + 2.0 * (p - duty) / (1.0 - duty)) : 0.0;
-                double flexdir = hi[1] > -lo[1] ? 1.0 : -1.0; /* the larger side is flexion */
-                double flexmax = flexdir > 0 ? hi[1] : -lo[1];
-                double span = (hi[1] < -lo[1] ? hi[1] : -lo[1]); /* symmetric swing room */
-                if (sg->limb_level <= 1) {
-                    rv[1] = -0.45 * amp[1] * span * pro;
-                } else if (sg->limb_level == 2) {
-                    rv[1] = flexdir * 0.5 * amp[2] * flexmax * swing;
-                } else {
-                    rv[1] = 0.35 * amp[3] * span * sin(2.0 * 3.14159265358979 * p);
-                }
-                if (duty >= 1.0) {
-                    /* standing: a stance of the seed, shifting slowly */
-                    rv[1] = stance[leg][sg->limb_level < 4 ? sg->limb_level : 3] * span;
-                }
-            } else if (sg->role == SK_ROLE_NECK || sg->role == SK_ROLE_HEAD) {
-                rv[1] = head_p * (head_p > 0 ? hi[1] : -lo[1]) * 4.0;
-                rv[2] = head_y * (head_y > 0 ? hi[2] : -lo[2]) * 4.0;
-            } else if (sg->role == SK_ROLE_TAIL) {
-                rv[2] = 0.3 * hi[2] * sin(body);
-            } else {
-                /* spine: lateral bending with the stride, slow pitch */
-                rv[2] = 0.3 * amp[0] * hi[2] * sin(body);
-                rv[1] = spine_p * (spine_p > 0 ? hi[1] : -lo[1]) * 4.0;
-            }
-            for (c = 0; c < 3; c++) rv[c] = rv[c] < lo[c] ? lo[c] : rv[c] > hi[c] ? hi[c] : rv[c];
-            pose.q[s] = limited(m, s, sk_vec3((float)rv[0], (float)rv[1], (float)rv[2]));
-        }
+        gait_pose(&G, m, t, &pose, NULL);
         if (add_floored(b, m, &pose, err, errlen) < 0) return -1;
     }
     return 0;

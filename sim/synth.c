@@ -100,14 +100,16 @@ static const char *const sheep_motions[] = {"mixed", "stand", "walk", "trot", "t
 static const char *const human_motions[] = {"mixed", "tpose", "apose", "stand", "walk",
                                             "sit", "jump", "arms", "bvh", NULL};
 
-const char *const *synth_motion_names(int biped)
+static const char *const gait_motions[] = {"mixed", "walk", "trot", "bound", "stand", NULL};
+
+const char *const *synth_motion_names(int kind)
 {
-    return biped != 0 ? human_motions : sheep_motions;
+    return kind == 1 ? human_motions : kind == 2 ? gait_motions : sheep_motions;
 }
 
-static int known_motion(int biped, const char *name)
+static int known_motion(int kind, const char *name)
 {
-    const char *const *m = synth_motion_names(biped);
+    const char *const *m = synth_motion_names(kind);
     for (; *m != NULL; m++) {
         if (strcmp(*m, name) == 0) {
             return 1;
@@ -198,7 +200,7 @@ int synth_run(const synth_params_t *p, synth_result_t *out, char *err, size_t er
         }
         snprintf(out->params.motion, sizeof out->params.motion, "bvh");
     }
-    if (!known_motion(biped, out->params.motion)) {
+    if (!known_motion(biped ? 1 : (sk_model_find_segment(&base, "lf_foot") < 0 ? 2 : 0), out->params.motion)) {
         snprintf(err, errlen, "unknown motion '%s' for model %s", out->params.motion, base.name);
         return -1;
     }

@@ -99,7 +99,8 @@ typedef struct {
 void synth_params_default(synth_params_t *p, const char *model);
 
 /* The motion names a model supports, as a NULL-terminated list. */
-const char *const *synth_motion_names(int biped);
+/* motions of kind 0 the sheep, 1 a biped, 2 any other quadruped (the generic gait) */
+const char *const *synth_motion_names(int kind);
 
 /*
  * Generate a recording. Returns 0, or -1 with a one-line reason in err (bad

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "bvh_read.h"
+#include "gait.h"
 #include "synth_internal.h"
 
 #define BARN_HX 2.5 /* barn half extents (x 5 m, y 3 m) */
@@ -2291,11 +2292,95 @@ static void measure_feet(synth_result_t *out)
     out->stats.foot_slide_max_mm = 1000.0 * maxd;
 }
 
+/* A quadruped model that is not the built-in sheep (a model file whose
+ * segments carry roles, sides and limb levels, e.g. the mouse): the generic
+ * gait of gait.c (the one `posedb build --from-gait` stores), on a treadmill:
+ * the root stays over the origin, heading +x, the lowest bone point on the
+ * floor. "mixed" changes gait every GQ_SPELL_S (walk, trot, bound, stand),
+ * each spell blended into the next over GQ_BLEND_S. */
+#define GQ_SPELL_S 6.0
+#define GQ_BLEND_S 0.5
+#define GQ_WANDER_S 0.25
+#define GQ_ROOT_FC_HZ 20.0
+static int generic_quadruped(synth_result_t *out, char *err, size_t errlen)
+{
+    static const char *const kinds[4] = {"walk", "trot", "bound", "stand"};
+    const sk_model_t *m = &out->model;
+    const int mixed = strcmp(out->params.motion, "mixed") == 0;
+    gait_gen_t gen[4];
+    int n_kinds = mixed ? 4 : 1;
+    long f;
+    int k;
+    for (k = 0; k < n_kinds; k++) {
+        const char *kind = mixed ? kinds[k] : out->params.motion;
+        if (gait_init(&gen[k], m, kind, out->params.seed * 4ULL + (uint64_t)k, err, errlen) != 0) {
+            return -1;
+        }
+        /* the database's wander is a step a pose at 100 Hz: the same spread
+         * at this rate, smoothed over GQ_WANDER_S */
+        gen[k].step_k = sqrt(100.0 / out->rate_hz);
+        gen[k].smooth_a = 1.0 / (GQ_WANDER_S * out->rate_hz);
+        gen[k].smooth_a = gen[k].smooth_a > 1.0 ? 1.0 : gen[k].smooth_a;
+    }
+    for (f = 0; f < out->n_frames; f++) {
+        double t = (double)f / out->rate_hz;
+        sk_pose_t pose;
+        unsigned char st[4];
+        int a = 0;
+        double w = 0.0; /* weight of the next spell's gait */
+        if (mixed) {
+            double into = fmod(t, GQ_SPELL_S);
+            a = (int)fmod(floor(t / GQ_SPELL_S), 4.0);
+            if (into > GQ_SPELL_S - GQ_BLEND_S) {
+                w = (into - (GQ_SPELL_S - GQ_BLEND_S)) / GQ_BLEND_S;
+                w = 0.5 - 0.5 * cos(3.14159265358979 * w);
+            }
+        }
+        gait_pose(&gen[a], m, t, &pose, st);
+        if (w > 0.0) {
+            sk_pose_t p2;
+            unsigned char st2[4];
+            uint32_t s;
+            gait_pose(&gen[(a + 1) % 4], m, t, &p2, st2);
+            for (s = 0; s < m->n_segments; s++) {
+                pose.q[s] = sk_quat_slerp(pose.q[s], p2.q[s], (float)w);
+            }
+            if (w > 0.5) {
+                memcpy(st, st2, sizeof st);
+            }
+        }
+        if (gait_floor_pose(m, &pose) != 0) {
+            snprintf(err, errlen, "gait pose at %.3f s fails its forward kinematics", t);
+            return -1;
+        }
+        out->poses[f] = pose;
+        for (k = 0; k < 4; k++) {
+            out->stance[f * 4 + k] = st[k];
+        }
+    }
+    {
+        /* the lowest bone point changes from foot to foot with kinks (no
+         * foot placement here): the root's height low-passed */
+        float *z = malloc((size_t)out->n_frames * sizeof *z);
+        if (z == NULL) {
+            snprintf(err, errlen, "out of memory");
+            return -1;
+        }
+        for (f = 0; f < out->n_frames; f++) z[f] = out->poses[f].root_m.z;
+        lowpass_zero_lag(z, out->n_frames, 1, GQ_ROOT_FC_HZ, out->rate_hz);
+        for (f = 0; f < out->n_frames; f++) out->poses[f].root_m.z = z[f];
+        free(z);
+    }
+    return 0;
+}
+
 int synth_motion(synth_result_t *out, char *err, size_t errlen)
 {
     int rc;
     if (strcmp(out->params.motion, "bvh") == 0) {
         rc = bvh_driven(out, err, errlen);
+    } else if ((out->model.body == (uint32_t)SK_BODY_QUADRUPED) && (sk_model_find_segment(&out->model, "lf_foot") < 0)) {
+        rc = generic_quadruped(out, err, errlen);
     } else if (out->model.body == (uint32_t)SK_BODY_QUADRUPED) {
         rc = quadruped(out, err, errlen);
     } else {

@@ -225,8 +225,10 @@ static void check_continuity(const char *model, const char *motion, uint64_t see
     char err[256];
     sk_vec3_t *prev = NULL, *cur = NULL, *pprev = NULL;
     const int human = strcmp(model, "human") == 0;
-    const double vj = human ? 10.0 : 6.0;
-    const double vp = 3.0;
+    const int builtin = human || strcmp(model, "sheep") == 0;
+    /* a model file (the mouse, 3 cm tall): bounds of its size */
+    const double vj = human ? 10.0 : builtin ? 6.0 : 1.0;
+    const double vp = builtin ? 3.0 : 0.3;
     const double ap = 30.0;
     const int check_pelvis = 1;
     double dt, worst_j = 0.0, worst_p = 0.0, worst_a = 0.0, worst_m = 0.0;
@@ -242,7 +244,7 @@ static void check_continuity(const char *model, const char *motion, uint64_t see
     p.merge_mm = 0.0;
     assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
     dt = 1.0 / r.rate_hz;
-    pel = sk_model_find_joint(&r.model, "pelvis");
+    pel = sk_model_find_joint(&r.model, builtin ? "pelvis" : "hip_centre");
     assert_true(pel >= 0);
     prev = calloc(SK_MAX_JOINTS, sizeof *prev);
     cur = calloc(SK_MAX_JOINTS, sizeof *cur);
@@ -319,6 +321,61 @@ static void test_continuity(void **state)
             }
         }
     }
+}
+
+/* A quadruped model file that is not the sheep (the mouse): the generic gait
+ * on a treadmill. Every gait spell of "mixed" (24 s: walk, trot, bound,
+ * stand) is continuous, including the blends between spells; the lowest
+ * bone point is near the floor in every frame; the root stays over the
+ * origin; while walking some leg is in the air and standing all four are
+ * down; a sheep motion is refused for it. */
+static void test_generic_quadruped(void **state)
+{
+    synth_params_t p;
+    synth_result_t r;
+    char err[256];
+    long f;
+    long lifted_walk = 0, lifted_stand = 0;
+    double floor_err = 0.0;
+    (void)state;
+    check_continuity("models/mouse.model", "mixed", 5U, 24.0);
+    check_continuity("models/mouse.model", "bound", 6U, 5.0);
+    synth_params_default(&p, "models/mouse.model");
+    p.seconds = 24.0;
+    p.seed = 5U;
+    p.n_markers = 11;
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), 0);
+    assert_int_equal(r.n_markers, 11);
+    for (f = 0; f < r.n_frames; f++) {
+        sk_frames_t fr;
+        uint32_t s;
+        int k;
+        double zmin = 1e9;
+        double t = (double)f / r.rate_hz;
+        int down = 0;
+        assert_int_equal(sk_fk(&r.model, &r.poses[f], &fr), SK_OK);
+        for (s = 0; s < r.model.n_segments; s++) {
+            sk_vec3_t a, b;
+            sk_frames_bone(&r.model, &fr, s, &a, &b);
+            zmin = a.z < zmin ? a.z : zmin;
+            zmin = b.z < zmin ? b.z : zmin;
+        }
+        floor_err = fabs(zmin) > floor_err ? fabs(zmin) : floor_err;
+        assert_true(fabsf(r.poses[f].root_m.x) < 1e-6f && fabsf(r.poses[f].root_m.y) < 1e-6f);
+        for (k = 0; k < 4; k++) down += r.stance[f * 4 + k] != 0;
+        if (t > 0.5 && t < 5.5 && down < 4) lifted_walk++;
+        if (t > 18.5 && t < 23.5 && down < 4) lifted_stand++;
+    }
+    /* the root's height is low-passed (20 Hz): the lowest point stays
+     * within 1.5 mm of the floor (the animal is 29 mm tall) */
+    print_message("mouse mixed seed 5: lowest bone point at most %.2f mm off the floor\n", 1000.0 * floor_err);
+    assert_true(floor_err < 0.0015);
+    assert_true(lifted_walk > r.n_frames / 10);
+    assert_int_equal(lifted_stand, 0);
+    synth_result_free(&r);
+    snprintf(p.motion, sizeof p.motion, "graze");
+    assert_int_equal(synth_run(&p, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, "unknown motion 'graze'"));
 }
 
 /* Grazing: the muzzle comes down towards the grass with all four hoofs
@@ -779,6 +836,7 @@ int main(void)
         cmocka_unit_test(test_landmarks),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
+        cmocka_unit_test(test_generic_quadruped),
         cmocka_unit_test(test_graze_reaches_down),          cmocka_unit_test(test_sheep_mixed_plausible),          cmocka_unit_test(test_walk_feet_planted),
         cmocka_unit_test(test_bvh_retarget),
     };
