@@ -17,7 +17,7 @@ static void usage(FILE *f)
             "                       --in REC.(c3d|trc) [--in-extra CLUTTER.trc] [--out LABELED.(c3d|trc)]\n"
             "                       [--bvh SKEL.bvh] [--joints JOINTS.csv] [--truth TRUTH.csv]\n"
             "                       [--report REPORT.json] [--frame-log FRAMES.csv] [--seed N] [--up auto|x|y|z|-x|-y|-z]\n"
-            "                       [--height M] [--size-rounds N] [--max-frames N] [--quiet]\n"
+            "                       [--height M] [--size-rounds N] [--length-scale F] [--max-frames N] [--quiet]\n"
             "The input's labels never reach the tracker: each frame is shuffled (--seed). When the\n"
             "labels are meaningful the result is scored against them; --truth adds joint errors.\n"
             "--frame-log writes one CSV row a frame: status, flags, point counts, f(C_t) and lambda_50.\n"
@@ -30,7 +30,10 @@ static void usage(FILE *f)
             "--init-hold, the default, is still accepted).\n"
             "After a standing start the model's size is refined from the first seconds of motion, in rounds of\n"
             "at least 2 s (docs/algorithms.md 6.4); --size-rounds N sets how many (default 3; 0 = off;\n"
-            "none by default after --init oracle or with --height).\n");
+            "none by default after --init oracle or with --height).\n"
+            "The tracking step's distances (gates, tolerances) are set for a human-sized body and scaled\n"
+            "by sqrt(model height / 1.75 m) for a biped, sqrt(height / 0.70 m) for a quadruped (1 for the\n"
+            "built-in models); --length-scale F sets the scale instead (docs/algorithms.md 3.7).\n");
 }
 
 static int parse_up(const char *s, int *axis, int *sign)
@@ -107,6 +110,15 @@ int cmd_track(int argc, char **argv)
                 return 2;
             }
             o.size_rounds = (int)rv;
+        }
+        else if (!strcmp(a, "--length-scale")) {
+            char *end;
+            NEEDV;
+            o.length_scale = strtod(v, &end);
+            if (*end || !(o.length_scale > 0.0 && o.length_scale <= 10.0)) {
+                cli_error("track: bad --length-scale '%s' (0 < F <= 10)", v);
+                return 2;
+            }
         }
         else if (!strcmp(a, "--max-frames")) {
             NEEDV;

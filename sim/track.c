@@ -266,6 +266,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_num(&j, "height_m", s->init_height_m);
     json_num(&j, "girth", s->init_girth);
     json_num(&j, "final_height_m", s->final_height_m);
+    json_num(&j, "length_scale", s->length_scale);
     json_obj_end(&j);
     json_obj_begin(&j, "labeling");
     json_bool(&j, "scored", s->labels_meaningful);
@@ -438,6 +439,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
     prm.update = o->update != 0;
     prm.init_hold = o->init_hold != 0;
     prm.height_m = (float)o->height_m;
+    prm.length_scale = (float)o->length_scale;
     if (o->size_rounds >= 0) prm.size_rounds = (uint32_t)o->size_rounds;
     if (strcmp(o->init, "tpose") == 0) prm.init_method = SK_INIT_TPOSE;
     else if (strcmp(o->init, "kmeans") == 0) prm.init_method = SK_INIT_KMEANS;
@@ -534,6 +536,7 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         }
         if (t->initialized != 0U) {
             s->final_height_m = (double)t->model.height_m;
+            s->length_scale = (double)t->params.length_scale;
         }
         counted = s->init_frame >= 0;
         {

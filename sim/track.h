@@ -33,6 +33,7 @@ typedef struct {
     int up;                  /* -1 auto, else axis 0..2 */
     int up_sign;
     double height_m;         /* 0: estimate */
+    double length_scale;     /* --length-scale F; 0: from the model (params.length_scale) */
     long max_frames;         /* 0: all */
     int quiet;
 } track_opts_t;
@@ -45,6 +46,7 @@ typedef struct {
     double init_height_m;    /* the subject height the start scaled the model to */
     double init_girth;       /* the pose-database start's build (skin radii over the model's; 1 otherwise) */
     double final_height_m;   /* the model's height at the last tracked frame (after size refinement) */
+    double length_scale;     /* the tracking step's length scale in use (params.length_scale after init) */
     long lost_events;
     long frames_with_pose;
     eval_label_t lab;

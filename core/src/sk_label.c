@@ -315,6 +315,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
     uint32_t b;
     uint32_t swapped = 0U;
     float near2 = t->params.swap_near_m * t->params.swap_near_m;
+    float k2 = t->params.length_scale * t->params.length_scale;
     /* predictions from the previous pose (t->frames before this frame's
      * solve) plus each marker's own motion: independent of this frame's labels */
     for (a = 0U; a < t->n_markers; a++) {
@@ -331,7 +332,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
                 float keep = sk_vec3_dist2(t->iw.pred[a], t->obs[oa]) + sk_vec3_dist2(t->iw.pred[b], t->obs[ob]);
                 float swap = sk_vec3_dist2(t->iw.pred[a], t->obs[ob]) + sk_vec3_dist2(t->iw.pred[b], t->obs[oa]);
                 /* the skeleton must clearly prefer the exchange */
-                if ((swap < (0.5f * keep)) && (keep > (0.005f * 0.005f))) {
+                if ((swap < (0.5f * keep)) && (keep > (0.005f * 0.005f * k2))) {
                     t->marker_obs[a] = ob;
                     t->marker_obs[b] = oa;
                     t->obs_label[oa] = (int16_t)b;
@@ -434,7 +435,7 @@ static bool lost_fits_partners(const sk_tracker_t *t, uint32_t m, sk_vec3_t z)
 {
     uint32_t n = 0U;
     float e = offset_distance_mismatch(t, m, z, &n);
-    float tol = (n >= 2U) ? LOST_FIT_TOL_M : (0.5f * LOST_FIT_TOL_M);
+    float tol = ((n >= 2U) ? LOST_FIT_TOL_M : (0.5f * LOST_FIT_TOL_M)) * t->params.length_scale;
     return (n >= 1U) && (e < (tol * tol));
 }
 
@@ -491,7 +492,7 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
         uint32_t ns = 0U;
         float eb = offset_distance_mismatch(t, (uint32_t)best, z, &nb);
         float es = (sec >= 0) ? offset_distance_mismatch(t, (uint32_t)sec, z, &ns) : 0.0f;
-        float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M;
+        float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M * t->params.length_scale * t->params.length_scale;
         if ((nb > 0U) && (ns > 0U) && (eb < tol2) && (eb < (0.25f * es))) {
             /* best fits its segment's markers, the other does not */
         } else if ((nb > 0U) && (ns > 0U) && (es < tol2) && (es < (0.25f * eb))) {
@@ -545,6 +546,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
     uint32_t j;
     uint32_t k;
     float g2 = p->gate_pred_m * p->gate_pred_m;
+    float k2 = p->length_scale * p->length_scale;
     for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
         matched[k] = 0U;
     }
@@ -573,7 +575,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                     int64_t age_us = t_us - c->first_us;
                     float age_s = (float)age_us * 1.0e-6f;
                     if ((c->frames >= 20U) &&
-                        (candidate_rides(c, &t->model, &t->frames, z, 0.0f, CAND_DROP_M * CAND_DROP_M) < 0)) {
+                        (candidate_rides(c, &t->model, &t->frames, z, 0.0f, CAND_DROP_M * CAND_DROP_M * k2) < 0)) {
                         /* it rides none of its segments: start over on the best ones now */
                         c->active = 0U;
                     }
@@ -584,7 +586,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                          * marker's segment are the offsets' (pose-free: the frame
                          * of a segment that lost markers may have drifted) */
                         int32_t rk = candidate_rides(c, &t->model, &t->frames, z, p->lik_init_min,
-                                                     CAND_RIDE_M * CAND_RIDE_M);
+                                                     CAND_RIDE_M * CAND_RIDE_M * k2);
                         bool rides = (age_s >= p->new_marker_s) && (rk >= 0);
                         bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
                         if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
@@ -631,7 +633,7 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
 {
     uint32_t a;
     uint32_t released = 0U;
-    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * t->params.length_scale * t->params.length_scale;
     /* scratch: the solver sets its trial frames anew in every trial */
     sk_frames_t *fp = &t->sw.tframes;
     (void)sk_fk(&t->model, &t->pose_pred, fp);
@@ -666,7 +668,7 @@ uint32_t sk_label_move_check(sk_tracker_t *t)
 {
     uint32_t a;
     uint32_t moved = 0U;
-    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * t->params.length_scale * t->params.length_scale;
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
         int16_t oa = t->marker_obs[a];

@@ -66,6 +66,7 @@ static void params_fill(sk_params_t *p)
     p->seg_switch_min_m = 0.015f;
     p->seg_tau_s = 1.0f;
     p->height_m = 0.0f;
+    p->length_scale = 0.0f;
     p->init_max_rms_m = 0.05f;
     p->size_window_s = 2.0f;
     p->size_rounds = 3U;
@@ -96,10 +97,38 @@ static bool params_ok(const sk_params_t *p)
            (p->seg_switch_ratio > 1.0f) && (p->seg_switch_min_m >= 0.0f) && (p->seg_tau_s > 0.0f) &&
            (p->height_m >= 0.0f) && (p->height_m < 10.0f) && (p->init_max_rms_m > 0.0f) &&
            (p->size_window_s >= 0.0f) && (p->size_window_s < 100.0f) && (p->size_rounds <= 100U) &&
+           (p->length_scale >= 0.0f) && (p->length_scale <= 10.0f) &&
            (p->size_info_min > 0.0f) && (p->size_info_min < 1.0e9f) &&
            (p->init_window >= 1U) && (p->init_window <= SK_INIT_WINDOW) &&
            (p->solve.max_iter >= 1U) && (p->solve.max_iter <= SK_SOLVE_MAX_ITER) && (p->solve.w_limit >= 0.0f) &&
            (p->solve.w_prior > 0.0f) && (p->solve.w_prior_free > 0.0f) && (p->solve.w_prior_root > 0.0f);
+}
+
+/* The tracking step's length scale [skeltrack] (docs/algorithms.md 3.7): the
+ * distances are set for a human-sized body. Per-frame displacements at a
+ * given frame rate go with the subject's speed, and speeds of similar
+ * bodies go with the square root of their size (dynamic similarity, Froude
+ * number; Alexander & Jayes 1983): so sqrt(height / reference) of the body
+ * type, 1 for the built-in human (1.75 m) and sheep (0.70 m). */
+#define SK_LEN_REF_BIPED_M 1.75f
+#define SK_LEN_REF_QUADRUPED_M 0.70f
+static void apply_length_scale(sk_params_t *p, const sk_model_t *m)
+{
+    float k = p->length_scale;
+    if (!(k > 0.0f)) {
+        float ref = (m->body == (uint32_t)SK_BODY_QUADRUPED) ? SK_LEN_REF_QUADRUPED_M : SK_LEN_REF_BIPED_M;
+        k = sqrtf(m->height_m / ref); /* height validated > 0 */
+    }
+    p->length_scale = k;
+    p->gate_pred_m *= k;
+    p->gate_skel_m *= k;
+    p->gate_skel_wide_m *= k;
+    p->outlier_m *= k;
+    p->swap_near_m *= k;
+    p->innov_max_m *= k;
+    p->reacquire_m *= k;
+    p->lost_cost_m *= k;
+    p->seg_switch_min_m *= k;
 }
 
 sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_model_t *m)
@@ -120,6 +149,7 @@ sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_mode
         } else {
             params_fill(&t->params);
         }
+        apply_length_scale(&t->params, m);
         t->model_ref = m;
         t->model = *m;
         sk_pose_rest(&t->model, &t->pose);
@@ -844,7 +874,7 @@ static float labels_msr(const sk_tracker_t *t, const uint8_t *in_sub, bool insid
 /* Unlabeled valid points within the limb's reach of its top joint s. */
 static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, const uint8_t *in_sub)
 {
-    float reach = SK_LIMB_PAD_M;
+    float reach = SK_LIMB_PAD_M * t->params.length_scale;
     uint32_t a;
     uint32_t n = 0U;
     for (a = 0U; a < t->model.n_segments; a++) {
@@ -871,7 +901,6 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
     static const float gates_m[SK_LIMB_ITER] = {0.25f, 0.15f, 0.10f, 0.07f};
     sk_solve_info_t info;
     sk_solve_params_t sp = t->params.solve;
-    sk_status_t st;
     sk_pose_t prior;
     uint32_t it;
     uint32_t made;
@@ -884,6 +913,7 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
         if ((made < 2U) || ((it > 0U) && (made < need))) {
             break;
         }
+        sk_status_t st;
         n_tg = collect_targets(t);
         prior = t->pose;
         st = sk_solve_pose(&t->model, &sp, t->tg, n_tg, &prior, &t->pose, &t->sw, &info);
@@ -910,6 +940,7 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     uint32_t best_made = 0U;
     float best_msr = 0.0f;
     float rest0 = labels_msr(t, in_sub, false);
+    float k2 = t->params.length_scale * t->params.length_scale;
     uint32_t k;
     bool kept;
     t->count.limb_searches++;
@@ -935,8 +966,8 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     t->pose = best;
     (void)sk_fk(&t->model, &t->pose, &t->frames);
     (void)sk_label_subtree(t, in_sub, t->params.gate_skel_m);
-    kept = (best_made >= n_act) && (best_msr < (SK_LIMB_RMS_M * SK_LIMB_RMS_M)) &&
-           (labels_msr(t, in_sub, false) < (rest0 + (SK_LIMB_REST_M * SK_LIMB_REST_M)));
+    kept = (best_made >= n_act) && (best_msr < (SK_LIMB_RMS_M * SK_LIMB_RMS_M * k2)) &&
+           (labels_msr(t, in_sub, false) < (rest0 + (SK_LIMB_REST_M * SK_LIMB_REST_M * k2)));
     if (!kept) {
         uint32_t m;
         t->pose = base;
@@ -989,10 +1020,9 @@ static void limb_reacquire(sk_tracker_t *t)
         if ((p >= 0) && (lab[s] == 0U) && (act[s] >= SK_LIMB_MIN_ACTIVE) && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
             subtree_of(&t->model, s, in_sub);
-            if (t->t_prev_us < t->limb_next_us[s]) {
-                /* searched for in vain a moment ago */
-            } else if (limb_points(t, s, in_sub) < SK_LIMB_MIN_ACTIVE) {
-                /* nothing to find it among */
+            bool due = (t->t_prev_us >= t->limb_next_us[s]) && (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
+            if (!due) {
+                /* searched for in vain a moment ago, or no points near it */
             } else if (!limb_search(t, s, in_sub, act[s])) {
                 t->limb_next_us[s] = t->t_prev_us + SK_LIMB_RETRY_US;
             } else {

@@ -920,6 +920,44 @@ static void test_lost_limb(void **state)
     assert_int_equal(R.n_markers, sc.n);
 }
 
+/* The tracking step's distances go with the body's size (params.length_scale,
+ * docs/algorithms.md 3.7): 1 for the built-in human and sheep (their values
+ * unchanged, bit for bit), sqrt(height / 1.75 m) for a smaller biped, a
+ * given scale as given; out of range refused. */
+static void test_length_scale(void **state)
+{
+    sk_params_t p, d;
+    sk_model_t small;
+    (void)state;
+    sk_params_default(&d);
+    assert_true(d.length_scale == 0.0f); /* automatic */
+    default_params(&p);
+    assert_int_equal(sk_tracker_init(&T, &p, sk_model_human()), SK_OK);
+    assert_true(T.params.length_scale == 1.0f);
+    assert_true(T.params.gate_pred_m == d.gate_pred_m && T.params.gate_skel_wide_m == d.gate_skel_wide_m);
+    assert_true(T.params.lost_cost_m == d.lost_cost_m && T.params.seg_switch_min_m == d.seg_switch_min_m);
+    assert_int_equal(sk_tracker_init(&T, &p, sk_model_sheep()), SK_OK);
+    assert_true(T.params.length_scale == 1.0f);
+    assert_true(T.params.reacquire_m == d.reacquire_m);
+    /* a biped a quarter of the human's height: half the distances */
+    assert_int_equal(sk_model_scale(sk_model_human(), 0.4375f, &small), SK_OK);
+    assert_int_equal(sk_tracker_init(&T, &p, &small), SK_OK);
+    assert_float_equal(T.params.length_scale, 0.5f, 1e-6f);
+    assert_float_equal(T.params.gate_pred_m, 0.5f * d.gate_pred_m, 1e-7f);
+    assert_float_equal(T.params.swap_near_m, 0.5f * d.swap_near_m, 1e-7f);
+    assert_float_equal(T.params.innov_max_m, 0.5f * d.innov_max_m, 1e-7f);
+    assert_float_equal(T.params.outlier_m, 0.5f * d.outlier_m, 1e-7f);
+    /* given: as given, whatever the model */
+    p.length_scale = 2.0f;
+    assert_int_equal(sk_tracker_init(&T, &p, &small), SK_OK);
+    assert_true(T.params.length_scale == 2.0f);
+    assert_float_equal(T.params.gate_skel_m, 2.0f * d.gate_skel_m, 1e-7f);
+    p.length_scale = -1.0f;
+    assert_int_equal(sk_tracker_init(&T, &p, &small), SK_E_ARG);
+    p.length_scale = 11.0f;
+    assert_int_equal(sk_tracker_init(&T, &p, &small), SK_E_ARG);
+}
+
 /* the same sequence twice (with ghosts, an occlusion and a bad frame) */
 static void run_sequence(sk_tracker_t *t, sk_result_t *out, int16_t *labels, sk_pose_t *poses, uint32_t nf)
 {
@@ -1075,6 +1113,7 @@ int main(void)
         cmocka_unit_test(test_new_marker),
         cmocka_unit_test(test_new_marker_beside_joint),
         cmocka_unit_test(test_lost_limb),
+        cmocka_unit_test(test_length_scale),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
     };

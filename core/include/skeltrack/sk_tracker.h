@@ -108,6 +108,13 @@ typedef struct {
     float seg_switch_min_m;  /* own-segment RMS spread below which it never moves */
     float seg_tau_s;         /* time constant of the association statistics */
     float height_m;          /* subject height for the standing start; 0 = estimate */
+    float length_scale;      /* every distance of the tracking step (the gates above, the
+                                outlier, swap, innovation, re-acquisition, lost-track and
+                                segment-switch distances, and the labeling's own tolerances)
+                                is this times its value for a human-sized body; 0 (default) =
+                                from the model, sqrt(height / 1.75 m) for a biped, sqrt(height /
+                                0.70 m) for a quadruped (1 for the built-in models;
+                                docs/algorithms.md 3.7). Read at sk_tracker_init */
     float init_max_rms_m;    /* standing start declines above this fit RMS */
     float size_window_s;     /* size refinement after a standing or external start: one round, s; 0 = off
                                 (docs/algorithms.md 6.4) */
