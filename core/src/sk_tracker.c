@@ -909,11 +909,11 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
     (void)sk_fk(&t->model, &t->pose, &t->frames);
     for (it = 0U; it < SK_LIMB_ITER; it++) {
         uint32_t n_tg;
+        sk_status_t st;
         made = sk_label_subtree(t, in_sub, gates_m[it]);
         if ((made < 2U) || ((it > 0U) && (made < need))) {
             break;
         }
-        sk_status_t st;
         n_tg = collect_targets(t);
         prior = t->pose;
         st = sk_solve_pose(&t->model, &sp, t->tg, n_tg, &prior, &t->pose, &t->sw, &info);
@@ -1019,8 +1019,9 @@ static void limb_reacquire(sk_tracker_t *t)
         int32_t p = t->model.seg[s].parent;
         if ((p >= 0) && (lab[s] == 0U) && (act[s] >= SK_LIMB_MIN_ACTIVE) && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
+            bool due;
             subtree_of(&t->model, s, in_sub);
-            bool due = (t->t_prev_us >= t->limb_next_us[s]) && (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
+            due = (t->t_prev_us >= t->limb_next_us[s]) && (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
             if (!due) {
                 /* searched for in vain a moment ago, or no points near it */
             } else if (!limb_search(t, s, in_sub, act[s])) {
