@@ -200,7 +200,7 @@ int synth_run(const synth_params_t *p, synth_result_t *out, char *err, size_t er
         }
         snprintf(out->params.motion, sizeof out->params.motion, "bvh");
     }
-    if (!known_motion(biped ? 1 : (sk_model_find_segment(&base, "lf_foot") < 0 ? 2 : 0), out->params.motion)) {
+    if (!known_motion(synth_motion_kind(&base), out->params.motion)) {
         snprintf(err, errlen, "unknown motion '%s' for model %s", out->params.motion, base.name);
         return -1;
     }

@@ -34,6 +34,9 @@ double synth_rng_gauss(synth_rng_t *g);            /* N(0, 1) */
 int synth_rng_int(synth_rng_t *g, int n);          /* [0, n) */
 
 /* Motion: fill out->poses (n_frames) for the resolved params. 0 / -1. */
+/* The kind of motion a model gets: 1 biped, 0 the sheep (a quadruped with
+ * the sheep's segment names), 2 any other quadruped (the generic gait). */
+int synth_motion_kind(const sk_model_t *m);
 int synth_motion(synth_result_t *out, char *err, size_t errlen);
 /* Markers of --landmarks: a full-body protocol's 39 (synth_markers.c). */
 #define SYNTH_LANDMARKS 39

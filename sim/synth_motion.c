@@ -2374,14 +2374,23 @@ static int generic_quadruped(synth_result_t *out, char *err, size_t errlen)
     return 0;
 }
 
+int synth_motion_kind(const sk_model_t *m)
+{
+    int kind = 1;
+    if (m->body == (uint32_t)SK_BODY_QUADRUPED) {
+        kind = (sk_model_find_segment(m, "lf_foot") < 0) ? 2 : 0;
+    }
+    return kind;
+}
+
 int synth_motion(synth_result_t *out, char *err, size_t errlen)
 {
     int rc;
     if (strcmp(out->params.motion, "bvh") == 0) {
         rc = bvh_driven(out, err, errlen);
-    } else if ((out->model.body == (uint32_t)SK_BODY_QUADRUPED) && (sk_model_find_segment(&out->model, "lf_foot") < 0)) {
+    } else if (synth_motion_kind(&out->model) == 2) {
         rc = generic_quadruped(out, err, errlen);
-    } else if (out->model.body == (uint32_t)SK_BODY_QUADRUPED) {
+    } else if (synth_motion_kind(&out->model) == 0) {
         rc = quadruped(out, err, errlen);
     } else {
         rc = biped(out, err, errlen);

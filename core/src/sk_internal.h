@@ -129,6 +129,9 @@ void sk_init_icp(sk_tracker_t *t, sk_pose_t *pose, const sk_init_icp_t *c, const
 uint32_t sk_segment_more_likely(const sk_model_t *m, const sk_frames_t *f, sk_vec3_t z, uint32_t skip, bool limbs_only,
                                 float lik_min, uint8_t *list, uint32_t n, uint32_t n_max);
 
+/* sk_tracker.c: the square of the tracking step's length scale (distances
+ * compared squared scale by it; docs/algorithms.md 3.7). */
+float sk_length_scale2(const sk_tracker_t *t);
 /* sk_tracker.c: fit targets to the pose with the tracker's solver. */
 sk_status_t sk_tracker_solve(sk_tracker_t *t, uint32_t n_tg, sk_pose_t *pose, const sk_pose_t *prior,
                              sk_solve_info_t *info);

@@ -214,7 +214,7 @@ bool sk_kalman_marker_assoc(sk_marker_t *mk, uint32_t id, const sk_tracker_t *t,
             }
         }
         if ((rbest >= 0.0f) && ((float)mk->rig_n[0] > judge_n) &&
-            (mk->rig_spread[0] > (SK_RIGID_MIN_M * SK_RIGID_MIN_M * t->params.length_scale * t->params.length_scale)) &&
+            (mk->rig_spread[0] > (SK_RIGID_MIN_M * SK_RIGID_MIN_M * sk_length_scale2(t))) &&
             (mk->rig_spread[0] > (p->seg_switch_ratio * rbest))) {
             rigid = true;
             bk = rk;

@@ -228,22 +228,37 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
     return shift;
 }
 
-uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
+/* Rows for the active markers (on the segments flagged in in_sub; NULL:
+ * all) at their positions on t->frames, gate gate_m each; their labels are
+ * cleared first. Returns the rows made (into t->iw.pred, t->iw.gate,
+ * t->rows). */
+static uint32_t frame_rows(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
 {
     uint32_t n_rows = 0U;
     uint32_t m;
-    sk_vec3_t *pred = t->iw.pred;
-    float *gate = t->iw.gate;
-    clear_labels(t);
     for (m = 0U; m < t->n_markers; m++) {
         const sk_marker_t *mk = &t->marker[m];
-        if (mk->active != 0U) {
-            pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
-            gate[n_rows] = gate_m;
+        if ((mk->active != 0U) && ((in_sub == NULL) || (in_sub[mk->segment] != 0U))) {
+            int16_t o = t->marker_obs[m];
+            if (o >= 0) {
+                t->obs_label[o] = SK_LABEL_NONE;
+                t->marker_obs[m] = -1;
+            }
+            t->iw.pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
+            t->iw.gate[n_rows] = gate_m;
             t->rows[n_rows] = (int16_t)m;
             n_rows++;
         }
     }
+    return n_rows;
+}
+
+uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
+{
+    uint32_t n_rows;
+    sk_vec3_t *pred = t->iw.pred;
+    clear_labels(t);
+    n_rows = frame_rows(t, NULL, gate_m);
     if (shift_out != NULL) {
         uint32_t i;
         /* the body may be anywhere in the volume after a gap */
@@ -253,30 +268,13 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
         }
         *shift_out = shift;
     }
-    return assign_gated(t, pred, gate, n_rows);
+    return assign_gated(t, pred, t->iw.gate, n_rows);
 }
 
 uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
 {
-    uint32_t n_rows = 0U;
-    uint32_t m;
-    sk_vec3_t *pred = t->iw.pred;
-    float *gate = t->iw.gate;
-    for (m = 0U; m < t->n_markers; m++) {
-        const sk_marker_t *mk = &t->marker[m];
-        if ((mk->active != 0U) && (in_sub[mk->segment] != 0U)) {
-            int16_t o = t->marker_obs[m];
-            if (o >= 0) {
-                t->obs_label[o] = SK_LABEL_NONE;
-                t->marker_obs[m] = -1;
-            }
-            pred[n_rows] = sk_frames_point(&t->frames, mk->segment, mk->off_m);
-            gate[n_rows] = gate_m;
-            t->rows[n_rows] = (int16_t)m;
-            n_rows++;
-        }
-    }
-    return assign_gated(t, pred, gate, n_rows);
+    uint32_t n_rows = frame_rows(t, in_sub, gate_m);
+    return assign_gated(t, t->iw.pred, t->iw.gate, n_rows);
 }
 
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
@@ -315,7 +313,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
     uint32_t b;
     uint32_t swapped = 0U;
     float near2 = t->params.swap_near_m * t->params.swap_near_m;
-    float k2 = t->params.length_scale * t->params.length_scale;
+    float k2 = sk_length_scale2(t);
     /* predictions from the previous pose (t->frames before this frame's
      * solve) plus each marker's own motion: independent of this frame's labels */
     for (a = 0U; a < t->n_markers; a++) {
@@ -492,7 +490,7 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
         uint32_t ns = 0U;
         float eb = offset_distance_mismatch(t, (uint32_t)best, z, &nb);
         float es = (sec >= 0) ? offset_distance_mismatch(t, (uint32_t)sec, z, &ns) : 0.0f;
-        float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M * t->params.length_scale * t->params.length_scale;
+        float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M * sk_length_scale2(t);
         if ((nb > 0U) && (ns > 0U) && (eb < tol2) && (eb < (0.25f * es))) {
             /* best fits its segment's markers, the other does not */
         } else if ((nb > 0U) && (ns > 0U) && (es < tol2) && (es < (0.25f * eb))) {
@@ -546,7 +544,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
     uint32_t j;
     uint32_t k;
     float g2 = p->gate_pred_m * p->gate_pred_m;
-    float k2 = p->length_scale * p->length_scale;
+    float k2 = sk_length_scale2(t);
     for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
         matched[k] = 0U;
     }
@@ -633,7 +631,7 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
 {
     uint32_t a;
     uint32_t released = 0U;
-    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * t->params.length_scale * t->params.length_scale;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * sk_length_scale2(t);
     /* scratch: the solver sets its trial frames anew in every trial */
     sk_frames_t *fp = &t->sw.tframes;
     (void)sk_fk(&t->model, &t->pose_pred, fp);
@@ -668,7 +666,7 @@ uint32_t sk_label_move_check(sk_tracker_t *t)
 {
     uint32_t a;
     uint32_t moved = 0U;
-    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * t->params.length_scale * t->params.length_scale;
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * sk_length_scale2(t);
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
         int16_t oa = t->marker_obs[a];

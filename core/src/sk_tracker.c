@@ -131,6 +131,11 @@ static void apply_length_scale(sk_params_t *p, const sk_model_t *m)
     p->seg_switch_min_m *= k;
 }
 
+float sk_length_scale2(const sk_tracker_t *t)
+{
+    return t->params.length_scale * t->params.length_scale;
+}
+
 sk_status_t sk_tracker_init(sk_tracker_t *t, const sk_params_t *p, const sk_model_t *m)
 {
     sk_status_t st;
@@ -940,7 +945,7 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     uint32_t best_made = 0U;
     float best_msr = 0.0f;
     float rest0 = labels_msr(t, in_sub, false);
-    float k2 = t->params.length_scale * t->params.length_scale;
+    float k2 = sk_length_scale2(t);
     uint32_t k;
     bool kept;
     t->count.limb_searches++;
