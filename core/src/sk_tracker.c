@@ -15,13 +15,18 @@
 #define SK_REACQ_ITER 4U
 #define SK_REACQ_YAWS 8U
 /* Limb re-acquisition (docs/algorithms.md 3.1b): a limb with at least
- * SK_LIMB_MIN_ACTIVE active markers and none labeled, tried from
- * SK_LIMB_STARTS rotations of its top joint with SK_LIMB_ITER shrinking
- * gates; kept when every one of its active markers is found within
- * gate_skel_m at SK_LIMB_RMS_M RMS at most and the rest of the body's RMS
- * rises by less than SK_LIMB_REST_M (in quadrature). Points further than the
- * limb's length plus SK_LIMB_PAD_M from its top joint are not counted. */
+ * SK_LIMB_MIN_ACTIVE active markers unlabeled and at most one in
+ * SK_LIMB_LABELED_DIV labeled, tried from SK_LIMB_STARTS rotations of its
+ * top joint with SK_LIMB_ITER shrinking gates; kept when every one of its
+ * active markers is found within gate_skel_m at an RMS of at most
+ * SK_LIMB_RMS_M, or SK_LIMB_RMS_REL times the rest of the body's when that
+ * is larger (a suit whose markers fit no better), and the rest of the
+ * body's RMS rises by less than SK_LIMB_REST_M (in quadrature). Points
+ * further than the limb's length plus SK_LIMB_PAD_M from its top joint are
+ * not counted. */
 #define SK_LIMB_MIN_ACTIVE 3U
+#define SK_LIMB_LABELED_DIV 3U
+#define SK_LIMB_RMS_REL 1.5f
 #define SK_LIMB_STARTS 7U
 #define SK_LIMB_ITER 4U
 #define SK_LIMB_RMS_M 0.006f
@@ -34,6 +39,10 @@
  * sets (docs/algorithms.md 3.1b). */
 #define SK_LIMB_RETRY_US 50000
 #define SK_LIMB_SOLVE_ITER 5U
+/* At most SK_LIMB_PER_FRAME searches a frame (the worst frame's cost); a limb
+ * left out is due the next frame. On the tuning sets 1 cost 0.2-0.3 points,
+ * 2 nothing (docs/algorithms.md 3.1b). */
+#define SK_LIMB_PER_FRAME 2U
 #define SK_PI_F 3.14159265358979f
 
 static void params_fill(sk_params_t *p)
@@ -933,11 +942,11 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
     return made;
 }
 
-/* Search limb s (its markers in_sub, n_act of them active) from the solved
- * pose: the pose as it is, then its top joint turned by +-90 degrees about
- * each world axis. Returns true, with the pose and labels set, when the
- * best start finds every active marker of the limb (see SK_LIMB_*); else
- * the pose and the labels are as they were. */
+/* Search limb s (its markers in_sub, n_act of them active, its labels
+ * freed) from the solved pose: the pose as it is, then its top joint turned
+ * by +-90 degrees about each world axis. Returns true, with the pose and
+ * labels set, when the best start finds every active marker of the limb
+ * (see SK_LIMB_*); else the pose and the labels are as they were. */
 static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint32_t n_act)
 {
     sk_pose_t base = t->pose;
@@ -946,8 +955,16 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     float best_msr = 0.0f;
     float rest0 = labels_msr(t, in_sub, false);
     float k2 = sk_length_scale2(t);
+    float ok_msr = SK_LIMB_RMS_M * SK_LIMB_RMS_M * k2;
+    int16_t held[SK_MAX_MARKERS];
     uint32_t k;
     bool kept;
+    for (k = 0U; k < t->n_markers; k++) {
+        held[k] = t->marker_obs[k];
+    }
+    if ((SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0) > ok_msr) {
+        ok_msr = SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0;
+    }
     t->count.limb_searches++;
     for (k = 0U; k < SK_LIMB_STARTS; k++) {
         sk_pose_t st = base;
@@ -971,7 +988,7 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     t->pose = best;
     (void)sk_fk(&t->model, &t->pose, &t->frames);
     (void)sk_label_subtree(t, in_sub, t->params.gate_skel_m);
-    kept = (best_made >= n_act) && (best_msr < (SK_LIMB_RMS_M * SK_LIMB_RMS_M * k2)) &&
+    kept = (best_made >= n_act) && (best_msr < ok_msr) &&
            (labels_msr(t, in_sub, false) < (rest0 + (SK_LIMB_REST_M * SK_LIMB_REST_M * k2)));
     if (!kept) {
         uint32_t m;
@@ -984,16 +1001,26 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
                 t->marker_obs[m] = -1;
             }
         }
+        /* the labels the limb held before the search, back */
+        for (m = 0U; m < t->n_markers; m++) {
+            int16_t o = held[m];
+            if ((o >= 0) && (in_sub[t->marker[m].segment] != 0U)) {
+                t->obs_label[o] = (int16_t)m;
+                t->marker_obs[m] = o;
+            }
+        }
     }
     return kept;
 }
 
 /* Limb re-acquisition [skeltrack] (docs/algorithms.md 3.1b): after the
  * solve, a limb (a segment and everything below it) that has at least
- * SK_LIMB_MIN_ACTIVE active markers, none of them labeled, while its parent
- * segment holds SK_LIMB_PARENT_LABELS labels of its own, was left behind by
- * the body (held by the prior since, section 5.7) and the skeleton stage
- * cannot find it. It is searched for among the unlabeled points
+ * SK_LIMB_MIN_ACTIVE active markers unlabeled and at most one in
+ * SK_LIMB_LABELED_DIV labeled, while its parent segment holds
+ * SK_LIMB_PARENT_LABELS labels of its own, was left behind by the body
+ * (held by the prior since, section 5.7, or by a label or two that stayed
+ * on it) and the skeleton stage cannot find it. It is searched for, its
+ * labels freed, among the unlabeled points
  * (limb_search), at most once per SK_LIMB_RETRY_US. A limb found keeps its new
  * rotations as if it had not moved (no velocity from the jump), and its
  * markers count as not seen in the last frame. */
@@ -1002,34 +1029,44 @@ static void limb_reacquire(sk_tracker_t *t)
     uint8_t lab[SK_MAX_SEGMENTS];
     uint8_t act[SK_MAX_SEGMENTS];
     uint8_t own[SK_MAX_SEGMENTS];
+    uint8_t own_act[SK_MAX_SEGMENTS];
     uint32_t s;
     uint32_t m;
+    uint32_t searched = 0U;
     for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
         lab[s] = 0U;
         act[s] = 0U;
         own[s] = 0U;
+        own_act[s] = 0U;
     }
     for (m = 0U; m < t->n_markers; m++) {
+        uint32_t sg = t->marker[m].segment;
         if (t->marker[m].active != 0U) {
-            count_up_chain(t, t->marker[m].segment, act);
+            count_up_chain(t, sg, act);
+            own_act[sg] = (own_act[sg] < 255U) ? (uint8_t)(own_act[sg] + 1U) : own_act[sg];
             if (t->marker_obs[m] >= 0) {
-                count_up_chain(t, t->marker[m].segment, lab);
-                if (own[t->marker[m].segment] < 255U) {
-                    own[t->marker[m].segment]++;
-                }
+                count_up_chain(t, sg, lab);
+                own[sg] = (own[sg] < 255U) ? (uint8_t)(own[sg] + 1U) : own[sg];
             }
         }
     }
     for (s = 1U; s < t->model.n_segments; s++) {
         int32_t p = t->model.seg[s].parent;
-        if ((p >= 0) && (lab[s] == 0U) && (act[s] >= SK_LIMB_MIN_ACTIVE) && (own[p] >= SK_LIMB_PARENT_LABELS)) {
+        /* lost: the limb, and its top segment itself (else the lost part
+         * is a limb further down, searched for on its own) */
+        bool lost = ((lab[s] * SK_LIMB_LABELED_DIV) <= act[s]) && (act[s] >= (SK_LIMB_MIN_ACTIVE + lab[s])) &&
+                    ((own[s] * SK_LIMB_LABELED_DIV) <= own_act[s]);
+        if ((p >= 0) && lost && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
             bool due;
             subtree_of(&t->model, s, in_sub);
-            due = (t->t_prev_us >= t->limb_next_us[s]) && (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
+            due = (searched < SK_LIMB_PER_FRAME) && (t->t_prev_us >= t->limb_next_us[s]) &&
+                  (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
             if (!due) {
-                /* searched for in vain a moment ago, or no points near it */
+                /* searched for in vain a moment ago, no points near it, or
+                 * SK_LIMB_PER_FRAME limbs searched for this frame already */
             } else if (!limb_search(t, s, in_sub, act[s])) {
+                searched++;
                 t->limb_next_us[s] = t->t_prev_us + SK_LIMB_RETRY_US;
             } else {
                 uint32_t a;
@@ -1044,6 +1081,7 @@ static void limb_reacquire(sk_tracker_t *t)
                     }
                 }
                 t->count.limbs_reacquired++;
+                searched++;
             }
         }
     }

@@ -920,6 +920,74 @@ static void test_lost_limb(void **state)
     assert_int_equal(R.n_markers, sc.n);
 }
 
+/* A limb held by one label: as above, but one forearm marker, on the
+ * elbow's axis 1.5 cm from the joint, stays in view and labeled while the
+ * other five are hidden. That label does not see the bend: the hidden
+ * markers come back outside the gates, and the limb (one label in six
+ * active markers) is searched for, its label freed, and found on the first
+ * frame back. */
+static void test_lost_limb_one_label(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t pose;
+    uint32_t i, k;
+    uint64_t hidden = 0;
+    int32_t kept = -1;
+    float far = 0.0f;
+    const sk_model_t *m = sk_model_human();
+    int32_t fa = sk_model_find_segment(m, "l_forearm");
+    int32_t ha = sk_model_find_segment(m, "l_hand");
+    (void)state;
+    scene_make(&sc, m, 3);
+    for (k = 0; k < sc.n; k++) {
+        if ((int32_t)sc.seg[k] == fa && kept < 0) {
+            kept = (int32_t)k;
+        } else if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) {
+            hidden |= (uint64_t)1 << k;
+        }
+    }
+    assert_true(kept >= 0);
+    /* on the elbow's axis: the bend does not move it */
+    sc.local[kept] = sk_vec3(0.0f, m->seg[fa].radius_m, 0.1f * m->seg[fa].end_m.z);
+    default_params(&p);
+    start(&sc, &p);
+    assert_int_equal(T.marker[id_of[kept]].segment, (uint32_t)fa);
+    for (i = 1; i < 30; i++) step_clean(&sc, i);
+    for (; i < 60; i++) {
+        lost_limb_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, hidden, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+    }
+    assert_int_equal(T.count.limbs_reacquired, 0);
+    {
+        /* the premise: the one label stayed, the others are far off */
+        sk_frames_t f;
+        assert_true(T.marker_obs[id_of[kept]] >= 0);
+        lost_limb_pose(m, i, &pose);
+        assert_int_equal(sk_fk(m, &pose, &f), SK_OK);
+        for (k = 0; k < sc.n; k++) {
+            if ((hidden >> k) & 1U) {
+                const sk_marker_t *mk = &T.marker[id_of[k]];
+                float d = sk_vec3_dist(sk_frames_point(&T.frames, mk->segment, mk->off_m),
+                                       sk_frames_point(&f, sc.seg[k], sc.local[k]));
+                far = (d > far) ? d : far;
+            }
+        }
+        print_message("limb held by one label: markers up to %.3f m from their points\n", (double)far);
+        assert_true(far > 2.0f * p.gate_skel_wide_m);
+    }
+    for (k = 0; k < 40; k++, i++) {
+        lost_limb_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_all_right(&FB, &R, i);
+    }
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+    assert_int_equal(R.n_markers, sc.n);
+}
+
 /* The tracking step's distances go with the body's size (params.length_scale,
  * docs/algorithms.md 3.7): 1 for the built-in human and sheep (their values
  * unchanged, bit for bit), sqrt(height / 1.75 m) for a smaller biped, a
@@ -1113,6 +1181,7 @@ int main(void)
         cmocka_unit_test(test_new_marker),
         cmocka_unit_test(test_new_marker_beside_joint),
         cmocka_unit_test(test_lost_limb),
+        cmocka_unit_test(test_lost_limb_one_label),
         cmocka_unit_test(test_length_scale),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
