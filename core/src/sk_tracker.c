@@ -20,13 +20,15 @@
  * top joint with SK_LIMB_ITER shrinking gates; kept when every one of its
  * active markers is found within gate_skel_m at an RMS of at most
  * SK_LIMB_RMS_M, or SK_LIMB_RMS_REL times the rest of the body's when that
- * is larger (a suit whose markers fit no better), and the rest of the
+ * is larger (a suit whose markers fit no better) up to SK_LIMB_RMS_MAX_M
+ * (a body fitting worse has a wrong label somewhere), and the rest of the
  * body's RMS rises by less than SK_LIMB_REST_M (in quadrature). Points
  * further than the limb's length plus SK_LIMB_PAD_M from its top joint are
  * not counted. */
 #define SK_LIMB_MIN_ACTIVE 3U
 #define SK_LIMB_LABELED_DIV 3U
 #define SK_LIMB_RMS_REL 1.5f
+#define SK_LIMB_RMS_MAX_M 0.012f
 #define SK_LIMB_STARTS 7U
 #define SK_LIMB_ITER 4U
 #define SK_LIMB_RMS_M 0.006f
@@ -964,6 +966,9 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     }
     if ((SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0) > ok_msr) {
         ok_msr = SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0;
+    }
+    if (ok_msr > (SK_LIMB_RMS_MAX_M * SK_LIMB_RMS_MAX_M * k2)) {
+        ok_msr = SK_LIMB_RMS_MAX_M * SK_LIMB_RMS_MAX_M * k2;
     }
     t->count.limb_searches++;
     for (k = 0U; k < SK_LIMB_STARTS; k++) {
