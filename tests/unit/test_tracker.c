@@ -851,6 +851,43 @@ static void lost_limb_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
     }
 }
 
+/* How far the tracker holds the hidden markers from their points at frame i. */
+static float held_far(const scene_t *sc, uint64_t hidden, uint32_t i)
+{
+    sk_frames_t f;
+    sk_pose_t pose;
+    uint32_t k;
+    float far = 0.0f;
+    lost_limb_pose(sc->m, i, &pose);
+    assert_int_equal(sk_fk(sc->m, &pose, &f), SK_OK);
+    for (k = 0; k < sc->n; k++) {
+        if ((hidden >> k) & 1U) {
+            const sk_marker_t *mk = &T.marker[id_of[k]];
+            float d = sk_vec3_dist(sk_frames_point(&T.frames, mk->segment, mk->off_m),
+                                   sk_frames_point(&f, sc->seg[k], sc->local[k]));
+            far = (d > far) ? d : far;
+        }
+    }
+    return far;
+}
+
+/* Every marker back in view from frame i for 0.4 s: every label right on
+ * every frame, found by one limb re-acquisition, no new marker. */
+static void limb_back(const scene_t *sc, uint32_t i0)
+{
+    sk_pose_t pose;
+    uint32_t i;
+    for (i = i0; i < i0 + 40U; i++) {
+        lost_limb_pose(sc->m, i, &pose);
+        frame_of_pose(sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_all_right(&FB, &R, i);
+    }
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+    assert_int_equal(R.n_markers, sc->n);
+}
+
 static void test_lost_limb(void **state)
 {
     scene_t sc;
@@ -893,31 +930,11 @@ static void test_lost_limb(void **state)
     assert_true(searches >= 2U);
     assert_true(searches <= 4U);
     assert_int_equal(T.count.limbs_reacquired, 0);
-    {
-        /* the premise: the held limb's markers are far from their points */
-        sk_frames_t f;
-        lost_limb_pose(m, i, &pose);
-        assert_int_equal(sk_fk(m, &pose, &f), SK_OK);
-        for (k = 0; k < sc.n; k++) {
-            if ((hidden >> k) & 1U) {
-                const sk_marker_t *mk = &T.marker[id_of[k]];
-                float d = sk_vec3_dist(sk_frames_point(&T.frames, mk->segment, mk->off_m),
-                                       sk_frames_point(&f, sc.seg[k], sc.local[k]));
-                far = (d > far) ? d : far;
-            }
-        }
-        print_message("held limb: markers up to %.3f m from their points\n", (double)far);
-        assert_true(far > 2.0f * p.gate_skel_wide_m);
-    }
-    for (k = 0; k < 40; k++, i++) {
-        lost_limb_pose(m, i, &pose);
-        frame_of_pose(&sc, &pose, i, 0, &FB);
-        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
-        assert_all_right(&FB, &R, i);
-    }
-    assert_int_equal(T.count.limbs_reacquired, 1);
-    assert_int_equal(T.count.new_markers, 0);
-    assert_int_equal(R.n_markers, sc.n);
+    /* the premise: the held limb's markers are far from their points */
+    far = held_far(&sc, hidden, i);
+    print_message("held limb: markers up to %.3f m from their points\n", (double)far);
+    assert_true(far > 2.0f * p.gate_skel_wide_m);
+    limb_back(&sc, i);
 }
 
 /* A limb held by one label: as above, but one forearm marker, on the
@@ -960,32 +977,12 @@ static void test_lost_limb_one_label(void **state)
         assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
     }
     assert_int_equal(T.count.limbs_reacquired, 0);
-    {
-        /* the premise: the one label stayed, the others are far off */
-        sk_frames_t f;
-        assert_true(T.marker_obs[id_of[kept]] >= 0);
-        lost_limb_pose(m, i, &pose);
-        assert_int_equal(sk_fk(m, &pose, &f), SK_OK);
-        for (k = 0; k < sc.n; k++) {
-            if ((hidden >> k) & 1U) {
-                const sk_marker_t *mk = &T.marker[id_of[k]];
-                float d = sk_vec3_dist(sk_frames_point(&T.frames, mk->segment, mk->off_m),
-                                       sk_frames_point(&f, sc.seg[k], sc.local[k]));
-                far = (d > far) ? d : far;
-            }
-        }
-        print_message("limb held by one label: markers up to %.3f m from their points\n", (double)far);
-        assert_true(far > 2.0f * p.gate_skel_wide_m);
-    }
-    for (k = 0; k < 40; k++, i++) {
-        lost_limb_pose(m, i, &pose);
-        frame_of_pose(&sc, &pose, i, 0, &FB);
-        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
-        assert_all_right(&FB, &R, i);
-    }
-    assert_int_equal(T.count.limbs_reacquired, 1);
-    assert_int_equal(T.count.new_markers, 0);
-    assert_int_equal(R.n_markers, sc.n);
+    /* the premise: the one label stayed, the others are far off */
+    assert_true(T.marker_obs[id_of[kept]] >= 0);
+    far = held_far(&sc, hidden, i);
+    print_message("limb held by one label: markers up to %.3f m from their points\n", (double)far);
+    assert_true(far > 2.0f * p.gate_skel_wide_m);
+    limb_back(&sc, i);
 }
 
 /* The tracking step's distances go with the body's size (params.length_scale,
