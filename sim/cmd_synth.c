@@ -32,6 +32,8 @@ static void usage(FILE *f)
             "  --shift-mm X      largest slow marker shift on the coat (20)\n"
             "  --girth F         the subject's build: markers F segment radii off the bone, a\n"
             "                    stockier (F > 1) or slimmer subject than the model (1)\n"
+            "  --wrist-deg A     human: the wrists move, hand flexion +-A deg with deviation,\n"
+            "                    twist and forearm twist (0: rigid hands, the default)\n"
             "  --occlusion F     fraction of occluded marker samples (0.05)\n"
             "  --ghosts G        mean ghost points per frame (0.5)\n"
             "  --merge-mm X      markers closer than this are reported as one (5; 0 off)\n"
@@ -49,7 +51,7 @@ static int takes_value(const char *a)
     static const char *const valued[] = {"--model",  "--motion",   "--motion-bvh", "--out",      "--truth",
                                          "--truth-pose", "--sidecar", "--picture",   "--seconds",  "--rate",
                                          "--seed",   "--height",   "--markers",    "--noise-mm", "--wobble-mm",
-                                         "--shift-mm", "--girth", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
+                                         "--shift-mm", "--girth", "--wrist-deg", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
     size_t k;
     for (k = 0; k < sizeof valued / sizeof valued[0]; k++) {
         if (strcmp(a, valued[k]) == 0) {
@@ -169,6 +171,8 @@ int cmd_synth(int argc, char **argv)
                 p.wobble_mm = d;
             } else if (strcmp(a, "--girth") == 0) {
                 p.girth = d;
+            } else if (strcmp(a, "--wrist-deg") == 0) {
+                p.wrist_deg = d;
             } else if (strcmp(a, "--shift-mm") == 0) {
                 p.shift_mm = d;
             } else if (strcmp(a, "--occlusion") == 0) {

@@ -87,6 +87,7 @@ void synth_params_default(synth_params_t *p, const char *model)
     p->noise_mm = 0.5;
     p->wobble_mm = 4.0;
     p->girth = 1.0;
+    p->wrist_deg = 0.0;
     p->shift_mm = 20.0;
     p->occlusion = 0.05;
     p->ghosts = 0.5;
@@ -133,6 +134,8 @@ static int check_params(const synth_params_t *p, char *err, size_t errlen)
         bad = "--wobble-mm must be in [0, 100]";
     } else if (!(p->girth >= 0.5 && p->girth <= 2.0)) {
         bad = "--girth must be in [0.5, 2]";
+    } else if (!(p->wrist_deg >= 0.0 && p->wrist_deg <= 60.0)) {
+        bad = "--wrist-deg must be in [0, 60]";
     } else if (!(p->shift_mm >= 0.0 && p->shift_mm <= 500.0)) {
         bad = "--shift-mm must be in [0, 500]";
     } else if (!(p->occlusion >= 0.0 && p->occlusion <= 0.9)) {
@@ -405,6 +408,7 @@ int synth_write_sidecar(const synth_result_t *r, const char *path, const char *r
     json_num(&j, "noise_mm", p->noise_mm);
     json_num(&j, "wobble_mm", p->wobble_mm);
     json_num(&j, "girth", p->girth);
+    json_num(&j, "wrist_deg", p->wrist_deg);
     json_num(&j, "shift_mm", p->shift_mm);
     json_num(&j, "occlusion", p->occlusion);
     json_num(&j, "ghosts", p->ghosts);

@@ -39,6 +39,7 @@ typedef struct {
     double noise_mm;                /* measurement noise sigma per axis */
     double wobble_mm;               /* soft-tissue wobble amplitude (average segment) */
     double girth;                   /* the subject's build: markers this many segment radii off the bone */
+    double wrist_deg;               /* human: wrists that move, flexion amplitude in degrees (0: rigid) */
     double shift_mm;                /* max slow shift of a marker on the coat */
     double occlusion;               /* target fraction of occluded marker samples */
     double ghosts;                  /* mean ghost points per frame */

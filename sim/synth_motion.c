@@ -1034,6 +1034,25 @@ static void human_angles(int act, double t, const hseg_t *h, double rv[][3], dou
     }
 }
 
+/* Wrists that move (--wrist-deg A, 0 = off, the default): each hand flexes
+ * and extends by +-A degrees, deviates by +-0.4 A and twists by +-0.27 A
+ * against its forearm, and the forearm twists (pronation, supination) by
+ * +-0.83 A, as sines of 0.19-0.37 Hz, the two sides out of phase. Real
+ * wrists move through every activity; the activities' own angles leave the
+ * hands rigid on the forearms, which favours a tracker that assumes so. */
+static void wrist_motion(const hseg_t *h, double t, double amp_deg, double rv[][3])
+{
+    double a = amp_deg * SYNTH_PI / 180.0;
+    int sd;
+    for (sd = 0; sd < 2; sd++) {
+        double ph = (sd == 0) ? 0.0 : 2.1;
+        rv[h->hand[sd]][0] += 0.4 * a * sin(2.0 * SYNTH_PI * 0.37 * t + ph + 0.5);
+        rv[h->hand[sd]][1] += a * sin(2.0 * SYNTH_PI * 0.29 * t + ph);
+        rv[h->hand[sd]][2] += 0.27 * a * sin(2.0 * SYNTH_PI * 0.23 * t + ph + 1.0);
+        rv[h->farm[sd]][2] += 0.83 * a * sin(2.0 * SYNTH_PI * 0.19 * t + ph + 2.0);
+    }
+}
+
 static int hfind(const sk_model_t *m, const char *n, int *dst, char *err, size_t errlen)
 {
     *dst = (int)sk_model_find_segment(m, n);
@@ -1743,6 +1762,9 @@ static int biped(synth_result_t *out, char *err, size_t errlen)
             yaw_rate = approach(yaw_rate, 0.0, 2.0 * dt);
         }
         heading = wrap_pi(heading + yaw_rate * dt);
+        if (out->params.wrist_deg > 0.0) {
+            wrist_motion(&h, t, out->params.wrist_deg, rv);
+        }
         sk_pose_rest(m, &pose);
         pose.root_m.x = prevp.root_m.x;
         pose.root_m.y = prevp.root_m.y;

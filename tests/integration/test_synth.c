@@ -705,6 +705,58 @@ static void test_girth(void **state)
     synth_result_free(&a);
 }
 
+/* --wrist-deg: the hands move against the forearms (by about the amplitude,
+ * at most a little more with the deviation and twist), the other segments'
+ * rotations are those of the rigid-wrist recording; 0 leaves the hands rigid
+ * (identity against the forearm in every frame); out of range refused */
+static void test_wrist_motion(void **state)
+{
+    synth_params_t p;
+    synth_result_t a, b;
+    char err[256];
+    const float d2r = 3.14159265f / 180.0f;
+    int32_t hand, farm;
+    long f;
+    float rigid = 0.0f, moving = 0.0f, other = 0.0f;
+    (void)state;
+    synth_params_default(&p, "human");
+    p.seconds = 4.0;
+    p.seed = 33;
+    snprintf(p.motion, sizeof p.motion, "%s", "stand");
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), 0);
+    p.wrist_deg = 30.0;
+    assert_int_equal(synth_run(&p, &b, err, sizeof err), 0);
+    hand = sk_model_find_segment(&a.model, "l_hand");
+    farm = sk_model_find_segment(&a.model, "l_forearm");
+    assert_true(hand >= 0 && farm >= 0);
+    assert_int_equal(a.n_frames, b.n_frames);
+    for (f = 0; f < a.n_frames; f++) {
+        uint32_t s;
+        float ra = sk_vec3_norm(sk_quat_to_rotvec(a.poses[f].q[hand]));
+        float rb = sk_vec3_norm(sk_quat_to_rotvec(b.poses[f].q[hand]));
+        rigid = (ra > rigid) ? ra : rigid;
+        moving = (rb > moving) ? rb : moving;
+        for (s = 0; s < a.model.n_segments; s++) {
+            if (strstr(a.model.seg[s].name, "hand") == NULL && strstr(a.model.seg[s].name, "forearm") == NULL) {
+                sk_quat_t qa = a.poses[f].q[s], qb = b.poses[f].q[s];
+                float dq = fabsf(qa.w - qb.w) + fabsf(qa.x - qb.x) + fabsf(qa.y - qb.y) + fabsf(qa.z - qb.z);
+                other = (dq > other) ? dq : other;
+            }
+        }
+    }
+    print_message("hand against forearm: rigid %.4f rad, moving up to %.3f rad\n", (double)rigid, (double)moving);
+    assert_true(rigid < 1.0e-6f);
+    assert_true(moving > 25.0f * d2r && moving < 40.0f * d2r);
+    assert_true(other < 1.0e-6f);
+    synth_result_free(&a);
+    synth_result_free(&b);
+    synth_params_default(&p, "human");
+    p.wrist_deg = 90.0;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "wrist"));
+    synth_result_free(&a);
+}
+
 /* --landmarks: the 39 markers of a full-body protocol, each at its site;
  * the right side mirrors the left, the distances scale with height and
  * build, and bony sites sit nearer the bone than the segment's radius */
@@ -833,6 +885,7 @@ int main(void)
         cmocka_unit_test(test_same_seed_identical), cmocka_unit_test(test_truth_consistency),
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_girth),
+        cmocka_unit_test(test_wrist_motion),
         cmocka_unit_test(test_landmarks),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
