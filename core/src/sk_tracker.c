@@ -15,8 +15,8 @@
 #define SK_REACQ_ITER 4U
 #define SK_REACQ_YAWS 8U
 /* Limb re-acquisition (docs/algorithms.md 3.1b): a limb with at least
- * SK_LIMB_MIN_ACTIVE active markers unlabeled and at most one in
- * SK_LIMB_LABELED_DIV labeled, tried from SK_LIMB_STARTS rotations of its
+ * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them
+ * unlabeled and at most one in SK_LIMB_LABELED_DIV labeled, tried from SK_LIMB_STARTS rotations of its
  * top joint with SK_LIMB_ITER shrinking gates; kept when every one of its
  * active markers is found within gate_skel_m at an RMS of at most
  * SK_LIMB_RMS_M, or SK_LIMB_RMS_REL times the rest of the body's when that
@@ -26,6 +26,7 @@
  * further than the limb's length plus SK_LIMB_PAD_M from its top joint are
  * not counted. */
 #define SK_LIMB_MIN_ACTIVE 3U
+#define SK_LIMB_MIN_UNLABELED 2U
 #define SK_LIMB_LABELED_DIV 3U
 #define SK_LIMB_RMS_REL 1.5f
 #define SK_LIMB_RMS_MAX_M 0.012f
@@ -1020,8 +1021,8 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
 
 /* Limb re-acquisition [skeltrack] (docs/algorithms.md 3.1b): after the
  * solve, a limb (a segment and everything below it) that has at least
- * SK_LIMB_MIN_ACTIVE active markers unlabeled and at most one in
- * SK_LIMB_LABELED_DIV labeled, while its parent segment holds
+ * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them unlabeled
+ * and at most one in SK_LIMB_LABELED_DIV labeled, while its parent segment holds
  * SK_LIMB_PARENT_LABELS labels of its own, was left behind by the body
  * (held by the prior since, section 5.7, or by a label or two that stayed
  * on it) and the skeleton stage cannot find it. It is searched for, its
@@ -1059,7 +1060,8 @@ static void limb_reacquire(sk_tracker_t *t)
         int32_t p = t->model.seg[s].parent;
         /* lost: the limb, and its top segment itself (else the lost part
          * is a limb further down, searched for on its own) */
-        bool lost = ((lab[s] * SK_LIMB_LABELED_DIV) <= act[s]) && (act[s] >= (SK_LIMB_MIN_ACTIVE + lab[s])) &&
+        bool lost = ((lab[s] * SK_LIMB_LABELED_DIV) <= act[s]) && (act[s] >= SK_LIMB_MIN_ACTIVE) &&
+                    (act[s] >= (SK_LIMB_MIN_UNLABELED + lab[s])) &&
                     ((own[s] * SK_LIMB_LABELED_DIV) <= own_act[s]);
         if ((p >= 0) && lost && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
