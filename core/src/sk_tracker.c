@@ -16,8 +16,9 @@
 #define SK_REACQ_YAWS 8U
 /* Limb re-acquisition (docs/algorithms.md 3.1b): a limb with at least
  * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them
- * unlabeled and at most one in SK_LIMB_LABELED_DIV labeled, tried from SK_LIMB_STARTS rotations of its
- * top joint with SK_LIMB_ITER shrinking gates; kept when every one of its
+ * unlabeled and at most one in SK_LIMB_LABELED_DIV labeled, tried from
+ * SK_LIMB_STARTS rotations of its top joint with SK_LIMB_ITER shrinking
+ * gates; kept when every one of its
  * active markers is found within gate_skel_m at an RMS of at most
  * SK_LIMB_RMS_M, or SK_LIMB_RMS_REL times the rest of the body's when that
  * is larger (a suit whose markers fit no better) up to SK_LIMB_RMS_MAX_M
@@ -1021,9 +1022,10 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
 
 /* Limb re-acquisition [skeltrack] (docs/algorithms.md 3.1b): after the
  * solve, a limb (a segment and everything below it) that has at least
- * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them unlabeled
- * and at most one in SK_LIMB_LABELED_DIV labeled, while its parent segment holds
- * SK_LIMB_PARENT_LABELS labels of its own, was left behind by the body
+ * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them
+ * unlabeled and at most one in SK_LIMB_LABELED_DIV labeled, while its parent
+ * segment holds SK_LIMB_PARENT_LABELS labels of its own, was left behind by
+ * the body
  * (held by the prior since, section 5.7, or by a label or two that stayed
  * on it) and the skeleton stage cannot find it. It is searched for, its
  * labels freed, among the unlabeled points
