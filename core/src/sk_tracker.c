@@ -1068,14 +1068,16 @@ static void limb_reacquire(sk_tracker_t *t)
         if ((p >= 0) && lost && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
             bool due;
+            bool found;
             subtree_of(&t->model, s, in_sub);
             due = (searched < SK_LIMB_PER_FRAME) && (t->t_prev_us >= t->limb_next_us[s]) &&
                   (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
+            found = due && limb_search(t, s, in_sub, act[s]);
+            searched += due ? 1U : 0U;
             if (!due) {
                 /* searched for in vain a moment ago, no points near it, or
                  * SK_LIMB_PER_FRAME limbs searched for this frame already */
-            } else if (!limb_search(t, s, in_sub, act[s])) {
-                searched++;
+            } else if (!found) {
                 t->limb_next_us[s] = t->t_prev_us + SK_LIMB_RETRY_US;
             } else {
                 uint32_t a;
@@ -1090,7 +1092,6 @@ static void limb_reacquire(sk_tracker_t *t)
                     }
                 }
                 t->count.limbs_reacquired++;
-                searched++;
             }
         }
     }
