@@ -17,8 +17,9 @@
 /* Limb re-acquisition (docs/algorithms.md 3.1b): a limb with at least
  * SK_LIMB_MIN_ACTIVE active markers, SK_LIMB_MIN_UNLABELED of them
  * unlabeled and at most one in SK_LIMB_LABELED_DIV labeled, tried from
- * SK_LIMB_STARTS rotations of its top joint with SK_LIMB_ITER shrinking
- * gates; kept when every one of its
+ * SK_LIMB_TRIES of SK_LIMB_STARTS rotations of its top joint (the solved
+ * pose, then the turned ones in turn, search after search) with
+ * SK_LIMB_ITER shrinking gates; kept when every one of its
  * active markers is found within gate_skel_m at an RMS of at most
  * SK_LIMB_RMS_M, or SK_LIMB_RMS_REL times the rest of the body's when that
  * is larger (a suit whose markers fit no better) up to SK_LIMB_RMS_MAX_M
@@ -37,11 +38,14 @@
 #define SK_LIMB_REST_M 0.003f
 #define SK_LIMB_PAD_M 0.15f
 #define SK_LIMB_PARENT_LABELS 2U
-/* A limb searched for in vain is not searched again for SK_LIMB_RETRY_US;
- * the solves of a search's passes stop after SK_LIMB_SOLVE_ITER iterations
- * (each pass relabels). Both bound the cost; chosen on the limb-loss tuning
- * sets (docs/algorithms.md 3.1b). */
-#define SK_LIMB_RETRY_US 50000
+/* A search tries SK_LIMB_TRIES starts, not all SK_LIMB_STARTS (bounds the
+ * worst frame; session 14); a limb searched for in vain is not searched
+ * again for SK_LIMB_RETRY_US (at most 2 starts in 15 ms, where 7 in 50 ms
+ * were before); the solves of a search's passes stop after
+ * SK_LIMB_SOLVE_ITER iterations (each pass relabels). All bound the cost;
+ * chosen on the limb-loss tuning sets (docs/algorithms.md 3.1b). */
+#define SK_LIMB_TRIES 2U
+#define SK_LIMB_RETRY_US 15000
 #define SK_LIMB_SOLVE_ITER 5U
 /* At most SK_LIMB_PER_FRAME searches a frame (the worst frame's cost); a limb
  * left out is due the next frame. On the tuning sets 1 cost 0.2-0.3 points,
@@ -193,6 +197,7 @@ void sk_tracker_reset(sk_tracker_t *t)
         }
         for (k = 0U; k < SK_MAX_SEGMENTS; k++) {
             t->limb_next_us[k] = 0;
+            t->limb_turn[k] = 0U;
         }
     }
 }
@@ -947,8 +952,9 @@ static uint32_t limb_try(sk_tracker_t *t, const uint8_t *in_sub, const sk_pose_t
 }
 
 /* Search limb s (its markers in_sub, n_act of them active, its labels
- * freed) from the solved pose: the pose as it is, then its top joint turned
- * by +-90 degrees about each world axis. Returns true, with the pose and
+ * freed) from SK_LIMB_TRIES starts: the solved pose as it is, then its top
+ * joint turned by +-90 degrees about a world axis, the next of the six
+ * turns each search (limb_turn). Returns true, with the pose and
  * labels set, when the best start finds every active marker of the limb
  * (see SK_LIMB_*); else the pose and the labels are as they were. */
 static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint32_t n_act)
@@ -961,10 +967,14 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
     float k2 = sk_length_scale2(t);
     float ok_msr = SK_LIMB_RMS_M * SK_LIMB_RMS_M * k2;
     int16_t held[SK_MAX_MARKERS];
+    uint32_t i;
     uint32_t k;
     bool kept;
-    for (k = 0U; k < t->n_markers; k++) {
-        held[k] = t->marker_obs[k];
+    for (k = 0U; k < SK_MAX_MARKERS; k++) {
+        held[k] = -1;
+        if (k < t->n_markers) {
+            held[k] = t->marker_obs[k];
+        }
     }
     if ((SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0) > ok_msr) {
         ok_msr = SK_LIMB_RMS_REL * SK_LIMB_RMS_REL * rest0;
@@ -973,10 +983,16 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
         ok_msr = SK_LIMB_RMS_MAX_M * SK_LIMB_RMS_MAX_M * k2;
     }
     t->count.limb_searches++;
-    for (k = 0U; k < SK_LIMB_STARTS; k++) {
+    for (i = 0U; i < SK_LIMB_TRIES; i++) {
         sk_pose_t st = base;
         float msr = 0.0f;
         uint32_t made;
+        k = 0U;
+        if (i > 0U) {
+            /* 1 .. SK_LIMB_STARTS-1 in turn */
+            t->limb_turn[s] = (uint8_t)((t->limb_turn[s] % (SK_LIMB_STARTS - 1U)) + 1U);
+            k = t->limb_turn[s];
+        }
         if (k > 0U) {
             uint32_t axis = (k - 1U) / 2U;
             sk_vec3_t ax = sk_vec3((axis == 0U) ? 1.0f : 0.0f, (axis == 1U) ? 1.0f : 0.0f, (axis == 2U) ? 1.0f : 0.0f);

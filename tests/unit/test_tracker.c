@@ -924,11 +924,12 @@ static void test_lost_limb(void **state)
         assert_all_right(&FB, &R, i);
     }
     /* while the limb was hidden without points near it, no search; with the
-     * ghosts, 0.2 s: one every SK_LIMB_RETRY_US (50 ms) at most */
+     * ghosts, 0.2 s at 100 Hz: one every SK_LIMB_RETRY_US (15 ms) at most,
+     * so every other frame */
     searches = T.count.limb_searches - searches;
     print_message("searches while hidden: %u\n", searches);
-    assert_true(searches >= 2U);
-    assert_true(searches <= 4U);
+    assert_true(searches >= 5U);
+    assert_true(searches <= 10U);
     assert_int_equal(T.count.limbs_reacquired, 0);
     /* the premise: the held limb's markers are far from their points */
     far = held_far(&sc, hidden, i);

@@ -270,6 +270,7 @@ typedef struct {
     uint32_t size_round;         /* rounds done since the start */
     sk_vec3_t size_u[SK_MAX_SEGMENTS]; /* each segment's origin less the root's at the start, in its frame */
     int64_t limb_next_us[SK_MAX_SEGMENTS]; /* a limb searched for in vain is not searched again before this time */
+    uint8_t limb_turn[SK_MAX_SEGMENTS];    /* the turned start a limb's next search tries (1 .. SK_LIMB_STARTS-1) */
     sk_counters_t count;
     /* per-frame work */
     uint32_t n_valid;
