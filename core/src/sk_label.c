@@ -502,6 +502,21 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
     return best;
 }
 
+/* z lies within the reach of a limb lost at this frame's limb check (its
+ * reach from its top joint, limb_lost_m): a ghost there is more likely a
+ * marker of that limb, which the body has misplaced, than a marker first
+ * seen now (docs/algorithms.md 3.6). */
+static bool near_lost_limb(const sk_tracker_t *t, sk_vec3_t z)
+{
+    uint32_t s;
+    bool near = false;
+    for (s = 1U; (s < t->model.n_segments) && !near; s++) {
+        float r = t->limb_lost_m[s];
+        near = (r > 0.0f) && (sk_vec3_dist2(z, t->frames.pos_m[s]) < (r * r));
+    }
+    return near;
+}
+
 /* A candidate that rode its segment long enough becomes a marker: the lost
  * one it stands in for (old, from lost_marker_near, when >= 0), or a new one
  * (capacity permitting), labeled with observation j of this frame. */
@@ -585,7 +600,10 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                          * of a segment that lost markers may have drifted) */
                         int32_t rk = candidate_rides(c, &t->model, &t->frames, z, p->lik_init_min,
                                                      CAND_RIDE_M * CAND_RIDE_M * k2);
-                        bool rides = (age_s >= p->new_marker_s) && (rk >= 0);
+                        /* ... but not a new one near a lost limb: the limb
+                         * search may find it there */
+                        bool rides = (age_s >= p->new_marker_s) && (rk >= 0) &&
+                                     ((lost >= 0) || !near_lost_limb(t, z));
                         bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
                         if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
                             if (rk >= 0) {

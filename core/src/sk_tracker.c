@@ -198,6 +198,7 @@ void sk_tracker_reset(sk_tracker_t *t)
         for (k = 0U; k < SK_MAX_SEGMENTS; k++) {
             t->limb_next_us[k] = 0;
             t->limb_turn[k] = 0U;
+            t->limb_lost_m[k] = 0.0f;
         }
     }
 }
@@ -894,17 +895,25 @@ static float labels_msr(const sk_tracker_t *t, const uint8_t *in_sub, bool insid
     return (n > 0U) ? (sum / (float)n) : 0.0f;
 }
 
-/* Unlabeled valid points within the limb's reach of its top joint s. */
-static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, const uint8_t *in_sub)
+/* A limb's reach from its top joint: its segments' lengths and SK_LIMB_PAD_M. */
+static float limb_reach(const sk_tracker_t *t, const uint8_t *in_sub)
 {
     float reach = SK_LIMB_PAD_M * t->params.length_scale;
     uint32_t a;
-    uint32_t n = 0U;
     for (a = 0U; a < t->model.n_segments; a++) {
         if (in_sub[a] != 0U) {
             reach += sk_vec3_norm(t->model.seg[a].end_m);
         }
     }
+    return reach;
+}
+
+/* Unlabeled valid points within the limb's reach of its top joint s. */
+static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, const uint8_t *in_sub)
+{
+    float reach = limb_reach(t, in_sub);
+    uint32_t a;
+    uint32_t n = 0U;
     for (a = 0U; a < t->n_valid; a++) {
         if ((t->obs_state[a] == SK_OBS_VALID) && (t->obs_label[a] == SK_LABEL_NONE) &&
             (sk_vec3_dist2(t->obs[a], t->frames.pos_m[s]) < (reach * reach))) {
@@ -1081,11 +1090,15 @@ static void limb_reacquire(sk_tracker_t *t)
         bool lost = ((lab[s] * SK_LIMB_LABELED_DIV) <= act[s]) && (act[s] >= SK_LIMB_MIN_ACTIVE) &&
                     (act[s] >= (SK_LIMB_MIN_UNLABELED + lab[s])) &&
                     ((own[s] * SK_LIMB_LABELED_DIV) <= own_act[s]);
+        t->limb_lost_m[s] = 0.0f;
         if ((p >= 0) && lost && (own[p] >= SK_LIMB_PARENT_LABELS)) {
             uint8_t in_sub[SK_MAX_SEGMENTS];
             bool due;
             bool found;
             subtree_of(&t->model, s, in_sub);
+            /* flagged before its search, found or not: no new marker from a
+             * ghost in its reach this frame (sk_label_candidates) */
+            t->limb_lost_m[s] = limb_reach(t, in_sub);
             due = (searched < SK_LIMB_PER_FRAME) && (t->t_prev_us >= t->limb_next_us[s]) &&
                   (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
             found = due && limb_search(t, s, in_sub, act[s]);

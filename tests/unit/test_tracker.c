@@ -986,6 +986,85 @@ static void test_lost_limb_one_label(void **state)
     limb_back(&sc, i);
 }
 
+/* A lost limb's marker back first: the left forearm and hand are hidden and
+ * their elbow bent 1.2 rad further (then held), but one forearm marker, off
+ * the elbow's axis, is back after 50 ms, about 0.18 m from where the held
+ * limb puts it. It rides the abdomen's frame there and would become a new
+ * marker after new_marker_s (checked: at frame 85 without the rule); in a
+ * lost limb's reach it stays a ghost (near_lost_limb in sk_label.c), and
+ * when the rest of the limb comes back the limb search finds all six: every
+ * label right, no new marker. */
+static void bent_held_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    pose_at(m, i, p);
+    if (i >= 30U) {
+        sk_pose_t p30;
+        int32_t fa = sk_model_find_segment(m, "l_forearm");
+        sk_quat_t bend = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), -1.2f);
+        assert_true(fa >= 0);
+        pose_at(m, 30U, &p30);
+        p->q[fa] = sk_quat_mul(p30.q[fa], bend);
+    }
+}
+
+static void test_lost_limb_marker_first(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t pose;
+    uint32_t i, j, k;
+    uint64_t hidden = 0;
+    uint64_t limb = 0;
+    int32_t early = -1;
+    uint32_t ghost_frames = 0;
+    const sk_model_t *m = sk_model_human();
+    int32_t fa = sk_model_find_segment(m, "l_forearm");
+    int32_t ha = sk_model_find_segment(m, "l_hand");
+    (void)state;
+    scene_make(&sc, m, 3);
+    for (k = 0; k < sc.n; k++) {
+        if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) {
+            limb |= (uint64_t)1 << k;
+            if (((int32_t)sc.seg[k] == fa) && (early < 0)) early = (int32_t)k;
+        }
+    }
+    assert_true(early >= 0);
+    /* off the elbow's axis, 0.6 of the way down the forearm */
+    sc.local[early] = sk_vec3(m->seg[fa].radius_m, 0.0f, 0.6f * m->seg[fa].end_m.z);
+    default_params(&p);
+    start(&sc, &p);
+    for (i = 1; i < 30; i++) step_clean(&sc, i);
+    for (; i < 110; i++) {
+        hidden = (i < 35U) ? limb : (limb & ~((uint64_t)1 << early));
+        bent_held_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, hidden, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        for (j = 0; j < FB.n; j++) {
+            if (FB.who[j] == early) {
+                /* never another marker's id, nor a new one */
+                assert_true((R.label[j] == SK_LABEL_GHOST) || (R.label[j] == id_of[early]));
+                ghost_frames += (R.label[j] == SK_LABEL_GHOST) ? 1U : 0U;
+            } else {
+                assert_int_equal(R.label[j], id_of[FB.who[j]]);
+            }
+        }
+    }
+    print_message("early marker a ghost for %u frames of %u\n", ghost_frames, 110U - 35U);
+    /* the premise: long enough for a new marker (new_marker_s), and far off */
+    assert_true((float)ghost_frames * 0.01f > p.new_marker_s + 0.1f);
+    assert_int_equal(T.count.new_markers, 0);
+    assert_int_equal(T.count.limbs_reacquired, 0);
+    for (; i < 150; i++) {
+        bent_held_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        assert_all_right(&FB, &R, i);
+    }
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+    assert_int_equal(R.n_markers, sc.n);
+}
+
 /* The tracking step's distances go with the body's size (params.length_scale,
  * docs/algorithms.md 3.7): 1 for the built-in human and sheep (their values
  * unchanged, bit for bit), sqrt(height / 1.75 m) for a smaller biped, a
@@ -1180,6 +1259,7 @@ int main(void)
         cmocka_unit_test(test_new_marker_beside_joint),
         cmocka_unit_test(test_lost_limb),
         cmocka_unit_test(test_lost_limb_one_label),
+        cmocka_unit_test(test_lost_limb_marker_first),
         cmocka_unit_test(test_length_scale),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
