@@ -834,6 +834,24 @@ static void test_new_marker_beside_joint(void **state)
     assert_true((float)after * 0.01f <= p.new_marker_s + 0.05f);
 }
 
+/* The scene's markers on the left forearm and hand (bit k: marker k), and
+ * the first forearm one in *first_fa. */
+static uint64_t left_arm_markers(const scene_t *sc, int32_t *first_fa)
+{
+    int32_t fa = sk_model_find_segment(sc->m, "l_forearm");
+    int32_t ha = sk_model_find_segment(sc->m, "l_hand");
+    uint64_t mask = 0;
+    uint32_t k;
+    *first_fa = -1;
+    for (k = 0; k < sc->n; k++) {
+        if ((int32_t)sc->seg[k] == fa || (int32_t)sc->seg[k] == ha) {
+            mask |= (uint64_t)1 << k;
+            if (((int32_t)sc->seg[k] == fa) && (*first_fa < 0)) *first_fa = (int32_t)k;
+        }
+    }
+    return mask;
+}
+
 /* A limb left behind: the left forearm and hand (6 markers) are hidden for
  * 0.3 s while the elbow bends 0.9 rad further (the hand moves about 25 cm);
  * the upper arm stays in view. The tracker held the hidden limb where it
@@ -893,17 +911,16 @@ static void test_lost_limb(void **state)
     scene_t sc;
     sk_params_t p;
     sk_pose_t pose;
-    uint32_t i, k;
-    uint64_t hidden = 0;
+    uint32_t i;
+    uint64_t hidden;
     uint32_t searches;
+    int32_t first = -1;
     float far = 0.0f;
     const sk_model_t *m = sk_model_human();
     int32_t fa = sk_model_find_segment(m, "l_forearm");
-    int32_t ha = sk_model_find_segment(m, "l_hand");
     (void)state;
     scene_make(&sc, m, 3);
-    for (k = 0; k < sc.n; k++)
-        if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) hidden |= (uint64_t)1 << k;
+    hidden = left_arm_markers(&sc, &first);
     default_params(&p);
     start(&sc, &p);
     for (i = 1; i < 30; i++) step_clean(&sc, i);
@@ -949,23 +966,17 @@ static void test_lost_limb_one_label(void **state)
     scene_t sc;
     sk_params_t p;
     sk_pose_t pose;
-    uint32_t i, k;
-    uint64_t hidden = 0;
+    uint32_t i;
+    uint64_t hidden;
     int32_t kept = -1;
     float far = 0.0f;
     const sk_model_t *m = sk_model_human();
     int32_t fa = sk_model_find_segment(m, "l_forearm");
-    int32_t ha = sk_model_find_segment(m, "l_hand");
     (void)state;
     scene_make(&sc, m, 3);
-    for (k = 0; k < sc.n; k++) {
-        if ((int32_t)sc.seg[k] == fa && kept < 0) {
-            kept = (int32_t)k;
-        } else if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) {
-            hidden |= (uint64_t)1 << k;
-        }
-    }
+    hidden = left_arm_markers(&sc, &kept);
     assert_true(kept >= 0);
+    hidden &= ~((uint64_t)1 << kept);
     /* on the elbow's axis: the bend does not move it */
     sc.local[kept] = sk_vec3(0.0f, m->seg[fa].radius_m, 0.1f * m->seg[fa].end_m.z);
     default_params(&p);
@@ -1012,22 +1023,16 @@ static void test_lost_limb_marker_first(void **state)
     scene_t sc;
     sk_params_t p;
     sk_pose_t pose;
-    uint32_t i, j, k;
-    uint64_t hidden = 0;
-    uint64_t limb = 0;
+    uint32_t i, j;
+    uint64_t hidden;
+    uint64_t limb;
     int32_t early = -1;
     uint32_t ghost_frames = 0;
     const sk_model_t *m = sk_model_human();
     int32_t fa = sk_model_find_segment(m, "l_forearm");
-    int32_t ha = sk_model_find_segment(m, "l_hand");
     (void)state;
     scene_make(&sc, m, 3);
-    for (k = 0; k < sc.n; k++) {
-        if ((int32_t)sc.seg[k] == fa || (int32_t)sc.seg[k] == ha) {
-            limb |= (uint64_t)1 << k;
-            if (((int32_t)sc.seg[k] == fa) && (early < 0)) early = (int32_t)k;
-        }
-    }
+    limb = left_arm_markers(&sc, &early);
     assert_true(early >= 0);
     /* off the elbow's axis, 0.6 of the way down the forearm */
     sc.local[early] = sk_vec3(m->seg[fa].radius_m, 0.0f, 0.6f * m->seg[fa].end_m.z);
