@@ -1070,6 +1070,70 @@ static void test_lost_limb_marker_first(void **state)
     assert_int_equal(R.n_markers, sc.n);
 }
 
+/* A whole arm swung a quarter turn while hidden: the left upper arm,
+ * forearm and hand (9 markers) are hidden for 0.3 s while the shoulder turns
+ * -90 deg about the thorax's y axis. From the held pose the limb search
+ * cannot find them (the hand comes back some 0.7 m off); from the start
+ * that turns the shoulder that way it can. A search tries the solved pose
+ * and one turned start, the next one each time (limb_turn), so the right
+ * turn comes on the fourth search: the arm is found within a few frames of
+ * its return, and every label is right from then on. */
+static void swung_arm_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    pose_at(m, i, p);
+    if (i >= 30U) {
+        int32_t ua = sk_model_find_segment(m, "l_upperarm");
+        sk_quat_t turn = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), -1.5707963f);
+        assert_true(ua >= 0);
+        p->q[ua] = sk_quat_mul(turn, p->q[ua]);
+    }
+}
+
+static void test_lost_limb_turned(void **state)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t pose;
+    uint32_t i, k;
+    uint32_t back = 0;
+    uint32_t searches;
+    uint64_t hidden;
+    int32_t first = -1;
+    const sk_model_t *m = sk_model_human();
+    int32_t ua = sk_model_find_segment(m, "l_upperarm");
+    (void)state;
+    scene_make(&sc, m, 3);
+    hidden = left_arm_markers(&sc, &first);
+    for (k = 0; k < sc.n; k++)
+        if ((int32_t)sc.seg[k] == ua) hidden |= (uint64_t)1 << k;
+    default_params(&p);
+    start(&sc, &p);
+    for (i = 1; i < 30; i++) step_clean(&sc, i);
+    for (; i < 60; i++) {
+        swung_arm_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, hidden, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+    }
+    searches = T.count.limb_searches;
+    for (; i < 120; i++) {
+        swung_arm_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        if ((back == 0U) && (n_right(&FB, &R) == FB.n)) back = i;
+        if (back != 0U) assert_all_right(&FB, &R, i);
+    }
+    searches = T.count.limb_searches - searches;
+    print_message("turned arm: all labels right at frame %u (back at 60), %u searches\n", back, searches);
+    assert_true(back >= 60U);
+    assert_true(back <= 70U);
+    /* not by the first search: neither the held pose nor the first turn
+     * reaches it (from the held pose alone: 24 searches, all right only
+     * from frame 106; checked) */
+    assert_true(searches >= 2U);
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+}
+
 /* The tracking step's distances go with the body's size (params.length_scale,
  * docs/algorithms.md 3.7): 1 for the built-in human and sheep (their values
  * unchanged, bit for bit), sqrt(height / 1.75 m) for a smaller biped, a
@@ -1265,6 +1329,7 @@ int main(void)
         cmocka_unit_test(test_lost_limb),
         cmocka_unit_test(test_lost_limb_one_label),
         cmocka_unit_test(test_lost_limb_marker_first),
+        cmocka_unit_test(test_lost_limb_turned),
         cmocka_unit_test(test_length_scale),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),
