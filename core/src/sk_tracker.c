@@ -908,10 +908,9 @@ static float limb_reach(const sk_tracker_t *t, const uint8_t *in_sub)
     return reach;
 }
 
-/* Unlabeled valid points within the limb's reach of its top joint s. */
-static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, const uint8_t *in_sub)
+/* Unlabeled valid points within reach (limb_reach) of the limb's top joint s. */
+static uint32_t limb_points(const sk_tracker_t *t, uint32_t s, float reach)
 {
-    float reach = limb_reach(t, in_sub);
     uint32_t a;
     uint32_t n = 0U;
     for (a = 0U; a < t->n_valid; a++) {
@@ -1100,7 +1099,7 @@ static void limb_reacquire(sk_tracker_t *t)
              * ghost in its reach this frame (sk_label_candidates) */
             t->limb_lost_m[s] = limb_reach(t, in_sub);
             due = (searched < SK_LIMB_PER_FRAME) && (t->t_prev_us >= t->limb_next_us[s]) &&
-                  (limb_points(t, s, in_sub) >= SK_LIMB_MIN_ACTIVE);
+                  (limb_points(t, s, t->limb_lost_m[s]) >= SK_LIMB_MIN_ACTIVE);
             found = due && limb_search(t, s, in_sub, act[s]);
             searched += due ? 1U : 0U;
             if (!due) {
