@@ -34,6 +34,8 @@ static void usage(FILE *f)
             "                    stockier (F > 1) or slimmer subject than the model (1)\n"
             "  --wrist-deg A     human: the wrists move, hand flexion +-A deg with deviation,\n"
             "                    twist and forearm twist (0: rigid hands, the default)\n"
+            "  --pairs-mm D      human: each foot's and hand's second marker D mm from its\n"
+            "                    first, as on LED suits and marker clusters (0: free, the default)\n"
             "  --occlusion F     fraction of occluded marker samples (0.05)\n"
             "  --ghosts G        mean ghost points per frame (0.5)\n"
             "  --merge-mm X      markers closer than this are reported as one (5; 0 off)\n"
@@ -51,7 +53,7 @@ static int takes_value(const char *a)
     static const char *const valued[] = {"--model",  "--motion",   "--motion-bvh", "--out",      "--truth",
                                          "--truth-pose", "--sidecar", "--picture",   "--seconds",  "--rate",
                                          "--seed",   "--height",   "--markers",    "--noise-mm", "--wobble-mm",
-                                         "--shift-mm", "--girth", "--wrist-deg", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
+                                         "--shift-mm", "--girth", "--wrist-deg", "--pairs-mm", "--occlusion", "--ghosts",  "--merge-mm", "--picture-frame"};
     size_t k;
     for (k = 0; k < sizeof valued / sizeof valued[0]; k++) {
         if (strcmp(a, valued[k]) == 0) {
@@ -173,6 +175,8 @@ int cmd_synth(int argc, char **argv)
                 p.girth = d;
             } else if (strcmp(a, "--wrist-deg") == 0) {
                 p.wrist_deg = d;
+            } else if (strcmp(a, "--pairs-mm") == 0) {
+                p.pairs_mm = d;
             } else if (strcmp(a, "--shift-mm") == 0) {
                 p.shift_mm = d;
             } else if (strcmp(a, "--occlusion") == 0) {

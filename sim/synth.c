@@ -88,6 +88,7 @@ void synth_params_default(synth_params_t *p, const char *model)
     p->wobble_mm = 4.0;
     p->girth = 1.0;
     p->wrist_deg = 0.0;
+    p->pairs_mm = 0.0;
     p->shift_mm = 20.0;
     p->occlusion = 0.05;
     p->ghosts = 0.5;
@@ -136,6 +137,8 @@ static int check_params(const synth_params_t *p, char *err, size_t errlen)
         bad = "--girth must be in [0.5, 2]";
     } else if (!(p->wrist_deg >= 0.0 && p->wrist_deg <= 60.0)) {
         bad = "--wrist-deg must be in [0, 60]";
+    } else if (!(p->pairs_mm == 0.0 || (p->pairs_mm >= 15.0 && p->pairs_mm <= 150.0))) {
+        bad = "--pairs-mm must be 0 or in [15, 150]";
     } else if (!(p->shift_mm >= 0.0 && p->shift_mm <= 500.0)) {
         bad = "--shift-mm must be in [0, 500]";
     } else if (!(p->occlusion >= 0.0 && p->occlusion <= 0.9)) {
@@ -224,6 +227,10 @@ int synth_run(const synth_params_t *p, synth_result_t *out, char *err, size_t er
             return -1;
         }
         out->params.n_markers = SYNTH_LANDMARKS;
+        if (out->params.pairs_mm > 0.0) {
+            snprintf(err, errlen, "--pairs-mm places free markers; --landmarks has fixed sites");
+            return -1;
+        }
     }
     if (out->params.n_markers < 0) {
         out->params.n_markers = biped ? 41 : 36;
@@ -409,6 +416,7 @@ int synth_write_sidecar(const synth_result_t *r, const char *path, const char *r
     json_num(&j, "wobble_mm", p->wobble_mm);
     json_num(&j, "girth", p->girth);
     json_num(&j, "wrist_deg", p->wrist_deg);
+    json_num(&j, "pairs_mm", p->pairs_mm);
     json_num(&j, "shift_mm", p->shift_mm);
     json_num(&j, "occlusion", p->occlusion);
     json_num(&j, "ghosts", p->ghosts);

@@ -40,6 +40,7 @@ typedef struct {
     double wobble_mm;               /* soft-tissue wobble amplitude (average segment) */
     double girth;                   /* the subject's build: markers this many segment radii off the bone */
     double wrist_deg;               /* human: wrists that move, flexion amplitude in degrees (0: rigid) */
+    double pairs_mm;                /* biped: each foot's and hand's second marker this far from its first (0: free) */
     double shift_mm;                /* max slow shift of a marker on the coat */
     double occlusion;               /* target fraction of occluded marker samples */
     double ghosts;                  /* mean ghost points per frame */

@@ -43,6 +43,38 @@ static sk_vec3_t any_perp(sk_vec3_t d)
     return p;
 }
 
+/* --pairs-mm: the second marker of a foot or hand sits sep_m (centre to
+ * centre) from the first, as an LED suit's or a cluster's neighbours do (the
+ * PhaseSpace sample's feet carry two LEDs 2.2-4 cm apart): at the first's
+ * distance from the bone, turned around it until the chord is sep_m, and moved
+ * along the bone (towards its middle) for what a half turn cannot give. The
+ * new skin normal goes to *nrm_out. */
+static sk_vec3_t pair_position(const synth_marker_t *first, sk_vec3_t d, double L, double sep_m, double turn,
+                               sk_vec3_t *nrm_out)
+{
+    double along = (double)sk_vec3_dot(first->local_m, d);
+    sk_vec3_t radial = sk_vec3_sub(first->local_m, sk_vec3_scale(d, (float)along));
+    double rad = (double)sk_vec3_norm(radial);
+    sk_vec3_t n0, e, nrm;
+    double half, phi, chord, dl;
+    if (sk_vec3_normalize(radial, &n0) != SK_OK) {
+        n0 = any_perp(d);
+        rad = 0.0;
+    }
+    e = sk_vec3_cross(d, n0);
+    half = (rad > 0.0) ? sep_m / (2.0 * rad) : 1.0;
+    phi = 2.0 * asin(half < 1.0 ? half : 1.0);
+    if (turn < 0.0) {
+        phi = -phi;
+    }
+    nrm = sk_vec3_add(sk_vec3_scale(n0, (float)cos(phi)), sk_vec3_scale(e, (float)sin(phi)));
+    chord = 2.0 * rad * fabs(sin(0.5 * phi));
+    dl = (sep_m * sep_m > chord * chord) ? sqrt(sep_m * sep_m - chord * chord) : 0.0;
+    along += (along < 0.5 * L) ? dl : -dl;
+    *nrm_out = nrm;
+    return sk_vec3_add(sk_vec3_scale(d, (float)along), sk_vec3_scale(nrm, (float)rad));
+}
+
 /* The slow shift and the wobble of marker mk on segment sg, whose skin
  * normal is nrm and bone direction d (both placements). */
 static void marker_motion(const synth_result_t *out, synth_marker_t *mk, const sk_segment_t *sg, sk_vec3_t d,
@@ -58,6 +90,61 @@ static void marker_motion(const synth_result_t *out, synth_marker_t *mk, const s
     mk->shift_max_m = out->params.shift_mm * 1e-3 *
                       (synth_rng_uniform(gs) < 0.33 ? synth_rng_range(gs, 0.5, 1.0) : synth_rng_range(gs, 0.0, 0.15));
     mk->wobble_max_m = out->params.wobble_mm * 1e-3 * wobble_factor(sg);
+}
+
+/* --pairs-mm, after every marker is drawn (so the others stay where they
+ * were): the second marker of each foot and hand moves next to its first,
+ * turned the way it was drawn, or the other way when that puts it within
+ * 2 cm of a third marker of the segment; its shift and wobble are drawn
+ * anew for its new skin normal. */
+static void place_pairs(synth_result_t *out, synth_rng_t *gs)
+{
+    const sk_model_t *m = &out->model;
+    double sep_m = out->params.pairs_mm * 1e-3;
+    uint32_t s;
+    for (s = 0; s < m->n_segments; s++) {
+        const sk_segment_t *sg = &m->seg[s];
+        int k0 = -1, k1 = -1, k, pass;
+        sk_vec3_t d, nrm = sk_vec3(0.0f, 0.0f, 1.0f), pos = sk_vec3(0.0f, 0.0f, 0.0f);
+        double L = (double)sk_vec3_norm(sg->end_m);
+        double turn;
+        if (sg->limb_level != 3U) {
+            continue;
+        }
+        for (k = 0; k < out->n_markers && k1 < 0; k++) {
+            if (out->markers[k].segment == (int)s) {
+                if (k0 < 0) {
+                    k0 = k;
+                } else {
+                    k1 = k;
+                }
+            }
+        }
+        if (k1 < 0) {
+            continue;
+        }
+        if (sk_vec3_normalize(sg->end_m, &d) != SK_OK) {
+            d = sk_vec3(0.0f, 0.0f, 1.0f);
+        }
+        turn = (double)sk_vec3_dot(sk_vec3_cross(d, out->markers[k0].normal), out->markers[k1].normal) < 0.0 ? -1.0
+                                                                                                          : 1.0;
+        for (pass = 0; pass < 2; pass++) {
+            int clash = 0;
+            pos = pair_position(&out->markers[k0], d, L, sep_m, pass == 0 ? turn : -turn, &nrm);
+            for (k = k1 + 1; k < out->n_markers; k++) {
+                if (out->markers[k].segment == (int)s &&
+                    (double)sk_vec3_dist(out->markers[k].local_m, pos) < SYNTH_MIN_SPACING_M) {
+                    clash = 1;
+                }
+            }
+            if (!clash) {
+                break;
+            }
+        }
+        out->markers[k1].local_m = pos;
+        out->markers[k1].normal = nrm;
+        marker_motion(out, &out->markers[k1], sg, d, nrm, gs);
+    }
 }
 
 /* --landmarks: the 39 markers of a full-body protocol (the names and sites of
@@ -314,6 +401,9 @@ int synth_markers_place(synth_result_t *out, char *err, size_t errlen)
     if (k != K) {
         snprintf(err, errlen, "internal: placed %d of %d markers", k, K);
         return -1;
+    }
+    if (out->params.pairs_mm > 0.0) {
+        place_pairs(out, &gs);
     }
     return 0;
 }

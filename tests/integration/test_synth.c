@@ -757,6 +757,64 @@ static void test_wrist_motion(void **state)
     synth_result_free(&a);
 }
 
+/* --pairs-mm: each foot's and hand's second marker sits the asked distance
+ * from its first (on the segment, in its rest frame); every other marker is
+ * where it was without the option, and an out-of-range value is refused */
+static void test_marker_pairs(void **state)
+{
+    synth_params_t p;
+    synth_result_t a, b;
+    char err[256];
+    int k, pairs = 0, moved = 0;
+    (void)state;
+    synth_params_default(&p, "human");
+    p.seconds = 0.5;
+    p.seed = 35;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), 0);
+    p.pairs_mm = 30.0;
+    assert_int_equal(synth_run(&p, &b, err, sizeof err), 0);
+    assert_int_equal(a.n_markers, b.n_markers);
+    for (k = 0; k < b.n_markers; k++) {
+        const sk_segment_t *sg = &b.model.seg[b.markers[k].segment];
+        float d = sk_vec3_dist(a.markers[k].local_m, b.markers[k].local_m);
+        assert_int_equal(a.markers[k].segment, b.markers[k].segment);
+        if (sg->limb_level == 3U && k > 0 && b.markers[k - 1].segment == b.markers[k].segment &&
+            (k < 2 || b.markers[k - 2].segment != b.markers[k].segment)) {
+            float sep = sk_vec3_dist(b.markers[k - 1].local_m, b.markers[k].local_m);
+            float r0 = sk_vec3_norm(sk_vec3_sub(b.markers[k - 1].local_m,
+                                                sk_vec3_scale(sg->end_m, sk_vec3_dot(b.markers[k - 1].local_m, sg->end_m) /
+                                                                             sk_vec3_dot(sg->end_m, sg->end_m))));
+            float r1 = sk_vec3_norm(sk_vec3_sub(b.markers[k].local_m,
+                                                sk_vec3_scale(sg->end_m, sk_vec3_dot(b.markers[k].local_m, sg->end_m) /
+                                                                             sk_vec3_dot(sg->end_m, sg->end_m))));
+            assert_true(fabsf(sep - 0.030f) < 1.0e-4f);
+            assert_true(fabsf(r0 - r1) < 1.0e-4f); /* as far off the bone as its first */
+            pairs++;
+            moved += d > 1.0e-3f;
+        } else if (k == 0 || b.markers[k - 1].segment != b.markers[k].segment || sg->limb_level != 3U) {
+            /* every first marker of a segment, and every marker off the
+             * feet and hands, is where it was */
+            assert_true(d < 1.0e-6f);
+        }
+    }
+    print_message("%d foot and hand pairs at 30 mm, %d of them moved\n", pairs, moved);
+    assert_int_equal(pairs, 4);
+    assert_true(moved >= 3);
+    synth_result_free(&a);
+    synth_result_free(&b);
+    synth_params_default(&p, "human");
+    p.pairs_mm = 5.0;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "pairs"));
+    synth_result_free(&a);
+    synth_params_default(&p, "human");
+    p.pairs_mm = 30.0;
+    p.landmarks = 1;
+    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
+    assert_non_null(strstr(err, "pairs"));
+    synth_result_free(&a);
+}
+
 /* --landmarks: the 39 markers of a full-body protocol, each at its site;
  * the right side mirrors the left, the distances scale with height and
  * build, and bony sites sit nearer the bone than the segment's radius */
@@ -886,6 +944,7 @@ int main(void)
         cmocka_unit_test(test_artifact_rates),      cmocka_unit_test(test_joint_limits),
         cmocka_unit_test(test_girth),
         cmocka_unit_test(test_wrist_motion),
+        cmocka_unit_test(test_marker_pairs),
         cmocka_unit_test(test_landmarks),
         cmocka_unit_test(test_bad_options),         cmocka_unit_test(test_cli),
         cmocka_unit_test(test_continuity),
