@@ -38,7 +38,8 @@
 
 /* Assign rows (markers, predicted positions pred[], gates gate[]) to the
  * still-unlabeled valid observations; returns the number of labels made.
- * A row's cost is truncated at its own gate: that is its "unassigned" cost. */
+ * A row's cost beyond its own gate is its "unassigned" cost, gate_miss_k times
+ * the gate squared. */
 static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows)
 {
     uint32_t n_cols = 0U;
@@ -53,9 +54,13 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float
     }
     for (i = 0U; i < n_rows; i++) {
         float g2 = gate[i] * gate[i];
+        /* a marker left without a point costs more than a match at its
+         * gate's edge: two markers of a pair each matched a little off beat
+         * one matched close and the other left out (docs/algorithms.md 2) */
+        float miss = g2 * t->params.gate_miss_k;
         for (j = 0U; j < n_cols; j++) {
             float d2 = sk_vec3_dist2(pred[i], t->obs[t->cols[j]]);
-            t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : g2;
+            t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : miss;
         }
     }
     if ((n_rows > 0U) && (n_cols > 0U) && (sk_assign_solve(t->cost, n_rows, n_cols, t->r2c, &t->aw) == SK_OK)) {

@@ -59,6 +59,7 @@ static void params_fill(sk_params_t *p)
     p->update = true;
     p->gate_pred_m = 0.03f;
     p->gate_speed_k = 0.5f;
+    p->gate_miss_k = 2.0f;
     p->shift_max_m = 1.0f;
     p->gate_skel_m = 0.04f;
     p->gate_skel_wide_m = 0.06f;
@@ -104,7 +105,8 @@ static bool params_ok(const sk_params_t *p)
 {
     return ((p->init_method == SK_INIT_TPOSE) || (p->init_method == SK_INIT_KMEANS) ||
             (p->init_method == SK_INIT_POSEDB) || (p->init_method == SK_INIT_EXTERNAL)) && (p->gate_pred_m > 0.0f) &&
-           (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) && (p->shift_max_m >= 0.0f) &&
+           (p->gate_pred_m < 10.0f) && (p->gate_speed_k >= 0.0f) && (p->gate_speed_k < 10.0f) &&
+           (p->gate_miss_k >= 1.0f) && (p->gate_miss_k <= 100.0f) && (p->shift_max_m >= 0.0f) &&
            (p->shift_max_m < 100.0f) && (p->gate_skel_m > 0.0f) && (p->gate_skel_m < 10.0f) && (p->gate_skel_wide_m >= p->gate_skel_m) &&
            (p->gate_skel_wide_m < 10.0f) &&
            (p->outlier_m > 0.0f) && (p->swap_near_m >= 0.0f) && (p->innov_max_m > 0.0f) && (p->dup_m >= 0.0f) && (p->new_marker_s >= 0.0f) && (p->reacquire_m >= 0.0f) && (p->reacquire_m < 10.0f) && 

@@ -132,6 +132,39 @@ static void test_pred_gate_speed(void **state)
     assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
 }
 
+/* a pair of markers 3 cm apart whose points both fall 2.4 cm short of their
+ * predictions (a foot decelerating at heel strike): matched each to its own
+ * (2 x 2.4^2 = 11.5 cm^2), not the front marker to the back one's point 0.6
+ * cm off with the back marker left out (0.36 + gate_miss_k x 9 cm^2, which
+ * is the cheaper with gate_miss_k = 1) */
+static void test_pred_pair_miss_cost(void **state)
+{
+    sk_vec3_t c = sk_vec3(0.3f, -0.2f, 1.1f);
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        fresh();
+        assert_true(T.params.gate_miss_k == 2.0f); /* the documented default */
+        T.params.gate_speed_k = 0.0f;
+        if (k == 1) {
+            T.params.gate_miss_k = 1.0f;
+        }
+        add_marker(c, zero(), 1U);
+        add_marker(sk_vec3_add(c, sk_vec3(0.03f, 0.0f, 0.0f)), zero(), 1U);
+        add_obs(sk_vec3_add(c, sk_vec3(-0.024f, 0.0f, 0.0f)));
+        add_obs(sk_vec3_add(c, sk_vec3(0.006f, 0.0f, 0.0f)));
+        sk_label_stage_pred(&T);
+        if (k == 0) {
+            assert_int_equal(T.obs_label[0], 0);
+            assert_int_equal(T.obs_label[1], 1);
+        } else {
+            assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+            assert_int_equal(T.obs_label[1], 0);
+            assert_int_equal(T.marker_obs[1], -1);
+        }
+    }
+}
+
 static void test_pred_only_seen_active(void **state)
 {
     sk_vec3_t c = sk_vec3(0.0f, 0.0f, 1.0f);
@@ -609,6 +642,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pred_gate),
         cmocka_unit_test(test_pred_gate_speed),
+        cmocka_unit_test(test_pred_pair_miss_cost),
         cmocka_unit_test(test_pred_only_seen_active),
         cmocka_unit_test(test_pred_optimal_not_greedy),
         cmocka_unit_test(test_pred_unbalanced),

@@ -295,7 +295,7 @@ static void test_init_validation(void **state)
     /* each parameter out of range on its own is SK_E_ARG */
     {
         int k;
-        for (k = 0; k < 19; k++) {
+        for (k = 0; k < 21; k++) {
             sk_params_t q = p;
             switch (k) {
             case 0: q.init_method = (sk_init_method_t)7; break;
@@ -316,6 +316,8 @@ static void test_init_validation(void **state)
             case 15: q.gate_speed_k = -0.5f; break;
             case 16: q.gate_skel_wide_m = 0.5f * q.gate_skel_m; break; /* narrower than the narrow gate */
             case 17: q.vel_alpha = 0.0f; break;                       /* no velocity smoothing at all */
+            case 18: q.gate_miss_k = 0.5f; break;                     /* a miss cheaper than a match */
+            case 19: q.gate_miss_k = NAN; break;
             default: q.solve.max_iter = SK_SOLVE_MAX_ITER + 1U; break;
             }
             if (sk_tracker_init(&T, &q, sk_model_human()) != SK_E_ARG) {
