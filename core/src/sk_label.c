@@ -38,9 +38,10 @@
 
 /* Assign rows (markers, predicted positions pred[], gates gate[]) to the
  * still-unlabeled valid observations; returns the number of labels made.
- * A row's cost beyond its own gate is its "unassigned" cost, gate_miss_k times
- * the gate squared. */
-static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows)
+ * A row's cost beyond its own gate is its "unassigned" cost, miss_k times the
+ * gate squared. */
+static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows,
+                             float miss_k)
 {
     uint32_t n_cols = 0U;
     uint32_t i;
@@ -54,10 +55,7 @@ static uint32_t assign_gated(sk_tracker_t *t, const sk_vec3_t *pred, const float
     }
     for (i = 0U; i < n_rows; i++) {
         float g2 = gate[i] * gate[i];
-        /* a marker left without a point costs more than a match at its
-         * gate's edge: two markers of a pair each matched a little off beat
-         * one matched close and the other left out (docs/algorithms.md 2) */
-        float miss = g2 * t->params.gate_miss_k;
+        float miss = g2 * miss_k;
         for (j = 0U; j < n_cols; j++) {
             float d2 = sk_vec3_dist2(pred[i], t->obs[t->cols[j]]);
             t->cost[(i * n_cols) + j] = (d2 < g2) ? d2 : miss;
@@ -205,7 +203,10 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
             n_rows++;
         }
     }
-    made = assign_gated(t, pred, gate, n_rows);
+    /* a marker left without a point costs more than a match at its gate's
+     * edge: two markers of a pair each matched a little off beat one matched
+     * close and the other left out (docs/algorithms.md 2) */
+    made = assign_gated(t, pred, gate, n_rows, t->params.gate_miss_k);
     if ((n_rows >= 4U) && ((2U * made) < n_rows)) {
         /* most predictions found nothing: try them shifted by the cloud's
          * common motion, and keep that if it explains more */
@@ -216,14 +217,14 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
             for (i = 0U; i < n_rows; i++) {
                 pred[i] = sk_vec3_add(pred[i], shift);
             }
-            if (assign_gated(t, pred, gate, n_rows) > made) {
+            if (assign_gated(t, pred, gate, n_rows, t->params.gate_miss_k) > made) {
                 t->count.shifts++;
             } else {
                 clear_labels(t);
                 for (i = 0U; i < n_rows; i++) {
                     pred[i] = sk_vec3_sub(pred[i], shift);
                 }
-                (void)assign_gated(t, pred, gate, n_rows);
+                (void)assign_gated(t, pred, gate, n_rows, t->params.gate_miss_k);
                 shift = sk_vec3(0.0f, 0.0f, 0.0f);
             }
         } else {
@@ -273,13 +274,13 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
         }
         *shift_out = shift;
     }
-    return assign_gated(t, pred, t->iw.gate, n_rows);
+    return assign_gated(t, pred, t->iw.gate, n_rows, 1.0f);
 }
 
 uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
 {
     uint32_t n_rows = frame_rows(t, in_sub, gate_m);
-    return assign_gated(t, t->iw.pred, t->iw.gate, n_rows);
+    return assign_gated(t, t->iw.pred, t->iw.gate, n_rows, 1.0f);
 }
 
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
@@ -309,7 +310,7 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
             n_rows++;
         }
     }
-    return assign_gated(t, pred, gate, n_rows);
+    return assign_gated(t, pred, gate, n_rows, 1.0f);
 }
 
 uint32_t sk_label_swap_check(sk_tracker_t *t)

@@ -83,9 +83,9 @@ typedef struct {
     bool update;             /* Kalman update of offsets and segments (paper VI) */
     float gate_pred_m;       /* stage-1 gate around a marker's predicted position */
     float gate_speed_k;      /* stage-1 gate grows by this times the predicted step */
-    float gate_miss_k;       /* every labeling assignment: a marker left without a point costs this
-                                times its gate squared (>= 1; 1 = a match at the gate's edge is
-                                worth nothing; docs/algorithms.md 2) */
+    float gate_miss_k;       /* stage 1: a marker left without a point costs this times its gate
+                                squared (>= 1; 1 = a match at the gate's edge is worth nothing;
+                                the other labeling assignments use 1; docs/algorithms.md 2) */
     float shift_max_m;       /* largest common jump of the cloud that stage 1 follows */
     float gate_skel_m;       /* stage-2 gate around the skeleton's prediction */
     float gate_skel_wide_m;  /* the same for segments with no labeled marker this frame */
