@@ -670,6 +670,16 @@ static float off_bone(const synth_result_t *r, int k)
     return sk_vec3_norm(sk_vec3_sub(l, sk_vec3_scale(d, sk_vec3_dot(l, d))));
 }
 
+/* synth_run refuses p with an error naming word */
+static void refused(const synth_params_t *p, const char *word)
+{
+    synth_result_t r;
+    char err[256];
+    assert_int_equal(synth_run(p, &r, err, sizeof err), -1);
+    assert_non_null(strstr(err, word));
+    synth_result_free(&r);
+}
+
 /* --girth: every marker sits that many times its segment radius off the
  * bone (the same random placement otherwise), and a value out of range is
  * refused. */
@@ -700,9 +710,7 @@ static void test_girth(void **state)
     synth_result_free(&b);
     synth_params_default(&p, "human");
     p.girth = 3.0;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "girth"));
-    synth_result_free(&a);
+    refused(&p, "girth");
 }
 
 /* --wrist-deg: the hands move against the forearms (by about the amplitude,
@@ -752,9 +760,7 @@ static void test_wrist_motion(void **state)
     synth_result_free(&b);
     synth_params_default(&p, "human");
     p.wrist_deg = 90.0;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "wrist"));
-    synth_result_free(&a);
+    refused(&p, "wrist");
 }
 
 /* --pairs-mm: each foot's and hand's second marker sits the asked distance
@@ -781,14 +787,8 @@ static void test_marker_pairs(void **state)
         if (sg->limb_level == 3U && k > 0 && b.markers[k - 1].segment == b.markers[k].segment &&
             (k < 2 || b.markers[k - 2].segment != b.markers[k].segment)) {
             float sep = sk_vec3_dist(b.markers[k - 1].local_m, b.markers[k].local_m);
-            float r0 = sk_vec3_norm(sk_vec3_sub(b.markers[k - 1].local_m,
-                                                sk_vec3_scale(sg->end_m, sk_vec3_dot(b.markers[k - 1].local_m, sg->end_m) /
-                                                                             sk_vec3_dot(sg->end_m, sg->end_m))));
-            float r1 = sk_vec3_norm(sk_vec3_sub(b.markers[k].local_m,
-                                                sk_vec3_scale(sg->end_m, sk_vec3_dot(b.markers[k].local_m, sg->end_m) /
-                                                                             sk_vec3_dot(sg->end_m, sg->end_m))));
             assert_true(fabsf(sep - 0.030f) < 1.0e-4f);
-            assert_true(fabsf(r0 - r1) < 1.0e-4f); /* as far off the bone as its first */
+            assert_true(fabsf(off_bone(&b, k - 1) - off_bone(&b, k)) < 1.0e-4f); /* as far off the bone as its first */
             pairs++;
             moved += d > 1.0e-3f;
         } else if (k == 0 || b.markers[k - 1].segment != b.markers[k].segment || sg->limb_level != 3U) {
@@ -804,15 +804,11 @@ static void test_marker_pairs(void **state)
     synth_result_free(&b);
     synth_params_default(&p, "human");
     p.pairs_mm = 5.0;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "pairs"));
-    synth_result_free(&a);
+    refused(&p, "pairs");
     synth_params_default(&p, "human");
     p.pairs_mm = 30.0;
     p.landmarks = 1;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "pairs"));
-    synth_result_free(&a);
+    refused(&p, "pairs");
 }
 
 /* --landmarks: the 39 markers of a full-body protocol, each at its site;
@@ -858,15 +854,11 @@ static void test_landmarks(void **state)
     synth_result_free(&b);
     synth_params_default(&p, "sheep");
     p.landmarks = 1;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "landmarks"));
-    synth_result_free(&a);
+    refused(&p, "landmarks");
     synth_params_default(&p, "human");
     p.landmarks = 1;
     p.n_markers = 41;
-    assert_int_equal(synth_run(&p, &a, err, sizeof err), -1);
-    assert_non_null(strstr(err, "landmarks"));
-    synth_result_free(&a);
+    refused(&p, "landmarks");
 }
 
 static void test_bad_options(void **state)
