@@ -45,10 +45,10 @@ static sk_vec3_t any_perp(sk_vec3_t d)
 
 /* --pairs-mm: the second marker of a foot or hand sits sep_m (centre to
  * centre) from the first, as an LED suit's or a cluster's neighbours do (the
- * PhaseSpace sample's feet carry two LEDs 2.2-4 cm apart): at the first's
- * distance from the bone, turned around it until the chord is sep_m, and moved
- * along the bone (towards its middle) for what a half turn cannot give. The
- * new skin normal goes to *nrm_out. */
+ * PhaseSpace sample's feet carry two LEDs 3.1 and 3.8 cm apart): at the
+ * first's distance from the bone, turned around it until the chord is sep_m,
+ * and moved along the bone (towards its middle, at most to its ends) for what
+ * a half turn cannot give. The new skin normal goes to *nrm_out. */
 static sk_vec3_t pair_position(const synth_marker_t *first, sk_vec3_t d, double L, double sep_m, double turn,
                                sk_vec3_t *nrm_out)
 {
@@ -71,6 +71,7 @@ static sk_vec3_t pair_position(const synth_marker_t *first, sk_vec3_t d, double 
     chord = 2.0 * rad * fabs(sin(0.5 * phi));
     dl = (sep_m * sep_m > chord * chord) ? sqrt(sep_m * sep_m - chord * chord) : 0.0;
     along += (along < 0.5 * L) ? dl : -dl;
+    along = (along < 0.0) ? 0.0 : ((along > L) ? L : along);
     *nrm_out = nrm;
     return sk_vec3_add(sk_vec3_scale(d, (float)along), sk_vec3_scale(nrm, (float)rad));
 }
