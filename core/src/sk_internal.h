@@ -52,6 +52,11 @@ uint32_t sk_label_swap_check(sk_tracker_t *t);
  * (active, unlabeled, not seen in the last frame) should be than to its own
  * marker is given up, for stage 2 to decide; returns the labels given up. */
 uint32_t sk_label_return_check(sk_tracker_t *t);
+/* Before the solve, from distances alone: two labels of a segment whose
+ * points' distances to the segment's other labels fit each other's offsets
+ * clearly better than their own, SK_XCHG_FRAMES frames in a row, are
+ * exchanged; returns the exchanges made. */
+uint32_t sk_label_exchange_check(sk_tracker_t *t);
 /* After a solve (t->frames at this frame's pose): a label whose point lies
  * far from its marker (SK_MOVE_MIN_M) and clearly nearer where an unlabeled
  * marker of the same segment should be moves to that marker (the label went

@@ -28,6 +28,14 @@
 #define LOST_FIT_TOL_M 0.01f
 /* ... seen for this long (s): a returning marker needs no new_marker_s */
 #define LOST_RETURN_S 0.05f
+/* the exchange check: the labels of two markers of a segment, as they are,
+ * miss the offsets' distances to the segment's other labels by more than
+ * SK_XCHG_OFF_M RMS, exchanged by at most SK_XCHG_FIT_M and by less than
+ * SK_XCHG_RATIO of the squared mismatch, SK_XCHG_FRAMES frames in a row */
+#define SK_XCHG_OFF_M 0.005f
+#define SK_XCHG_FIT_M 0.003f
+#define SK_XCHG_RATIO 0.25f
+#define SK_XCHG_FRAMES 4U
 /* A candidate rides a segment while its offset there spreads less than
  * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
  * follows, it starts over. Segments it follows besides the one it rides by
@@ -684,6 +692,92 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
     }
     t->count.labels_released += released;
     return released;
+}
+
+/* Do the points of markers a and b (labeled, one segment) fit each other's
+ * offsets clearly better than their own? Distances to the segment's other
+ * labels against the slow offsets' distances (both free of the pose). */
+static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2)
+{
+    const sk_marker_t *ma = &t->marker[a];
+    const sk_marker_t *mb = &t->marker[b];
+    sk_vec3_t za = t->obs[t->marker_obs[a]];
+    sk_vec3_t zb = t->obs[t->marker_obs[b]];
+    float keep = 0.0f;
+    float swap = 0.0f;
+    uint32_t n = 0U;
+    uint32_t c;
+    for (c = 0U; c < t->n_markers; c++) {
+        int16_t oc = t->marker_obs[c];
+        if ((c != a) && (c != b) && (oc >= 0) && (t->marker[c].segment == ma->segment)) {
+            float dac = sk_vec3_dist(za, t->obs[oc]);
+            float dbc = sk_vec3_dist(zb, t->obs[oc]);
+            float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
+            float off_bc = sk_vec3_dist(mb->off_slow_m, t->marker[c].off_slow_m);
+            keep += ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
+            swap += ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
+            n++;
+        }
+    }
+    return (n > 0U) && (keep > ((float)n * off2)) && (swap < (SK_XCHG_RATIO * keep)) && (swap < ((float)n * fit2));
+}
+
+/* The exchange check [skeltrack] (docs/algorithms.md 3.2b), after the return
+ * check, before the solve. Two markers of a segment whose labels were
+ * exchanged (a hand turned, two markers a few cm apart overshot) fit a solve
+ * that turns the segment, and from then on their offsets too: the swap and
+ * move checks, which compare with the skeleton, see nothing wrong. Their
+ * distances to the segment's other labels do: a marker's distance to another
+ * on its segment is fixed, whatever the pose. A pair that fits exchanged
+ * (SK_XCHG_*) in SK_XCHG_FRAMES frames in a row is exchanged back. Needs a
+ * third label on the segment, and distances that differ: two markers alone,
+ * or equally far from the others, cannot be told apart this way. */
+uint32_t sk_label_exchange_check(sk_tracker_t *t)
+{
+    float k2 = sk_length_scale2(t);
+    float off2 = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
+    float fit2 = SK_XCHG_FIT_M * SK_XCHG_FIT_M * k2;
+    uint32_t done = 0U;
+    uint32_t a;
+    uint32_t b;
+    for (a = 0U; a < t->n_markers; a++) {
+        sk_marker_t *ma = &t->marker[a];
+        int32_t hit = -1;
+        if ((ma->active != 0U) && (t->marker_obs[a] >= 0)) {
+            for (b = 0U; (b < t->n_markers) && (hit < 0); b++) {
+                if ((b != a) && (t->marker[b].active != 0U) && (t->marker_obs[b] >= 0) &&
+                    (t->marker[b].segment == ma->segment) && exchange_fits(t, a, b, off2, fit2)) {
+                    hit = (int32_t)b;
+                }
+            }
+        }
+        if (hit < 0) {
+            ma->xchg_run = 0U;
+        } else if ((ma->xchg_run > 0U) && (ma->xchg_with == (uint8_t)hit)) {
+            ma->xchg_run = (ma->xchg_run < 255U) ? (uint8_t)(ma->xchg_run + 1U) : ma->xchg_run;
+        } else {
+            ma->xchg_with = (uint8_t)hit;
+            ma->xchg_run = 1U;
+        }
+    }
+    for (a = 0U; a < t->n_markers; a++) {
+        sk_marker_t *ma = &t->marker[a];
+        b = ma->xchg_with;
+        if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
+            (t->marker[b].xchg_run >= SK_XCHG_FRAMES) && (t->marker[b].xchg_with == (uint8_t)a)) {
+            int16_t oa = t->marker_obs[a];
+            int16_t ob = t->marker_obs[b];
+            t->marker_obs[a] = ob;
+            t->marker_obs[b] = oa;
+            t->obs_label[ob] = (int16_t)a;
+            t->obs_label[oa] = (int16_t)b;
+            ma->xchg_run = 0U;
+            t->marker[b].xchg_run = 0U;
+            done++;
+        }
+    }
+    t->count.labels_exchanged += done;
+    return done;
 }
 
 uint32_t sk_label_move_check(sk_tracker_t *t)

@@ -1170,6 +1170,7 @@ static sk_status_t track_frame(sk_tracker_t *t, sk_result_t *out, int64_t t_us)
     }
     (void)sk_label_swap_check(t);
     (void)sk_label_return_check(t);
+    (void)sk_label_exchange_check(t);
     n_tg = collect_targets(t);
     sk_tracker_hold_free(t, n_tg);
     t->pose = t->pose_pred;

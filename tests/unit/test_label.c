@@ -436,6 +436,112 @@ static void test_move_check(void **state)
     assert_int_equal(T.obs_label[0], 1);
 }
 
+/* The exchange check: three markers of the left hand with slow offsets A
+ * (0, 0, 0), B (40, 0, 0) and C (0, 60, 0) mm (AC 60 mm, BC 72.1 mm), and
+ * their points 1 m away turned however (only distances count). Labels as
+ * given by lab[] (marker -> point). */
+static void xchg_setup(int32_t s, sk_vec3_t c_off, const int16_t *lab, sk_vec3_t c_shift)
+{
+    sk_vec3_t off[3];
+    sk_vec3_t base = sk_vec3(1.0f, -0.5f, 1.2f);
+    uint32_t k;
+    off[0] = sk_vec3(0.0f, 0.0f, 0.0f);
+    off[1] = sk_vec3(0.04f, 0.0f, 0.0f);
+    off[2] = c_off;
+    fresh();
+    for (k = 0; k < 3U; k++) {
+        /* the points: the offsets turned 90 degrees about z */
+        sk_vec3_t z = sk_vec3_add(base, sk_vec3(-off[k].y, off[k].x, off[k].z));
+        add_marker(z, zero(), 1U);
+        T.marker[k].segment = (uint8_t)s;
+        T.marker[k].off_slow_m = off[k];
+        T.marker[k].off_m = off[k];
+        add_obs((k == 2U) ? sk_vec3_add(z, c_shift) : z);
+    }
+    for (k = 0; k < 3U; k++) {
+        T.marker_obs[k] = lab[k];
+        if (lab[k] >= 0) {
+            T.obs_label[lab[k]] = (int16_t)k;
+        }
+    }
+}
+
+/* SK_XCHG_FRAMES checks that must leave every label where it is */
+static void xchg_none(void)
+{
+    uint32_t k;
+    for (k = 0; k < 6U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(T.count.labels_exchanged, 0);
+}
+
+static void test_exchange_check(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    int32_t s2 = sk_model_find_segment(m, "l_forearm");
+    static const int16_t swapped[3] = {1, 0, 2};
+    static const int16_t right[3] = {0, 1, 2};
+    static const int16_t two[3] = {1, 0, -1};
+    sk_vec3_t c = sk_vec3(0.0f, 0.06f, 0.0f);
+    sk_vec3_t none = zero();
+    uint32_t k;
+    (void)state;
+    assert_true((s >= 0) && (s2 >= 0));
+    /* A and B exchanged (each 12.1 mm off its distance to C, exact
+     * exchanged): back in the fourth frame, not before */
+    xchg_setup(s, c, swapped, none);
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+        assert_int_equal(T.marker_obs[0], 1);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.marker_obs[1], 1);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.obs_label[1], 1);
+    assert_int_equal(T.marker_obs[2], 2);
+    assert_int_equal(T.count.labels_exchanged, 1);
+    /* then nothing more to do */
+    for (k = 0; k < 6U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    /* labels right: nothing */
+    xchg_setup(s, c, right, none);
+    xchg_none();
+    /* C as far from A as from B: the exchange cannot be seen */
+    xchg_setup(s, sk_vec3(0.02f, 0.06f, 0.0f), swapped, none);
+    xchg_none();
+    /* no third label on the segment */
+    xchg_setup(s, c, two, none);
+    xchg_none();
+    /* the third marker rides another segment */
+    xchg_setup(s, c, swapped, none);
+    T.marker[2].segment = (uint8_t)s2;
+    xchg_none();
+    /* C's point 5 mm off: exchanged, the two distances still miss by 5.0
+     * and 4.2 mm (42.8 mm^2, over SK_XCHG_FIT_M^2 = 9 mm^2), though far
+     * better than as they are (316 mm^2) */
+    xchg_setup(s, c, swapped, sk_vec3(-0.005f, 0.0f, 0.0f));
+    xchg_none();
+    /* an interrupted run starts again */
+    xchg_setup(s, c, swapped, none);
+    assert_int_equal(sk_label_exchange_check(&T), 0);
+    assert_int_equal(sk_label_exchange_check(&T), 0);
+    assert_int_equal(sk_label_exchange_check(&T), 0);
+    T.marker_obs[2] = -1;
+    T.obs_label[2] = SK_LABEL_NONE;
+    assert_int_equal(sk_label_exchange_check(&T), 0);
+    T.marker_obs[2] = 2;
+    T.obs_label[2] = 2;
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], 0);
+}
+
 /* The return check before the solve: a stage-1 label whose point lies where
  * a returning marker of the same segment is predicted (and far from its own
  * prediction) is given up at once, for stage 2 to decide; not when the point
@@ -649,6 +755,7 @@ int main(void)
         cmocka_unit_test(test_stage_skeleton),
         cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_return_check),
+        cmocka_unit_test(test_exchange_check),
         cmocka_unit_test(test_hold_free),
         cmocka_unit_test(test_candidates),
     };

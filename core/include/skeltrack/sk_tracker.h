@@ -141,6 +141,8 @@ typedef struct {
     uint8_t n_alt;
     uint8_t move_to;           /* the neighbour its point sat on after the last solves ... */
     uint8_t move_run;          /* ... in this many frames in a row (sk_label_move_check) */
+    uint8_t xchg_with;         /* the marker of its segment its label looked exchanged with ... */
+    uint8_t xchg_run;          /* ... in this many frames in a row (sk_label_exchange_check) */
     uint32_t unseen_frames;
     uint32_t seen_frames;
     sk_vec3_t pos_m;           /* last observed world position */
@@ -199,6 +201,7 @@ typedef struct {
     uint32_t outliers_dropped;
     uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
     uint32_t labels_moved;     /* labels moved to a neighbouring marker of their segment after the solve */
+    uint32_t labels_exchanged; /* pairs of labels of a segment exchanged back by their distances (before the solve) */
     uint32_t labels_released;  /* stage-1 labels given up for a returning marker of the segment */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
