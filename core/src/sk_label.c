@@ -694,9 +694,52 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
     return released;
 }
 
+/* A segment that holds only the labels of a and b: an unlabeled point
+ * stands in for each unlabeled marker c of the segment. The point that fits
+ * c's distances to a and b exchanged best is taken, when it fits them
+ * within fit2 and no unlabeled point fits them as they are within off2; its
+ * two terms are added to *keep and *swap. Returns the markers counted. */
+static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2,
+                                     float *keep, float *swap)
+{
+    const sk_marker_t *ma = &t->marker[a];
+    const sk_marker_t *mb = &t->marker[b];
+    sk_vec3_t za = t->obs[t->marker_obs[a]];
+    sk_vec3_t zb = t->obs[t->marker_obs[b]];
+    uint32_t n = 0U;
+    uint32_t c;
+    for (c = 0U; c < t->n_markers; c++) {
+        if ((c != a) && (c != b) && (t->marker_obs[c] < 0) && (t->marker[c].active != 0U) &&
+            (t->marker[c].segment == ma->segment)) {
+            float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
+            float off_bc = sk_vec3_dist(mb->off_slow_m, t->marker[c].off_slow_m);
+            float best_keep = -1.0f;
+            float best_swap = -1.0f;
+            uint32_t j;
+            for (j = 0U; j < t->n_valid; j++) {
+                if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
+                    float dac = sk_vec3_dist(za, t->obs[j]);
+                    float dbc = sk_vec3_dist(zb, t->obs[j]);
+                    float k1 = ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
+                    float s1 = ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
+                    best_keep = ((best_keep < 0.0f) || (k1 < best_keep)) ? k1 : best_keep;
+                    best_swap = ((best_swap < 0.0f) || (s1 < best_swap)) ? s1 : best_swap;
+                }
+            }
+            if ((best_swap >= 0.0f) && (best_keep > off2) && (best_swap < fit2)) {
+                *keep += best_keep;
+                *swap += best_swap;
+                n++;
+            }
+        }
+    }
+    return n;
+}
+
 /* Do the points of markers a and b (labeled, one segment) fit each other's
  * offsets clearly better than their own? Distances to the segment's other
- * labels against the slow offsets' distances (both free of the pose). */
+ * labels (or, with none, to unlabeled points: exchange_point_terms) against
+ * the slow offsets' distances (both free of the pose). */
 static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2)
 {
     const sk_marker_t *ma = &t->marker[a];
@@ -718,6 +761,9 @@ static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float o
             swap += ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
             n++;
         }
+    }
+    if (n == 0U) {
+        n = exchange_point_terms(t, a, b, off2, fit2, &keep, &swap);
     }
     return (n > 0U) && (keep > ((float)n * off2)) && (swap < (SK_XCHG_RATIO * keep)) && (swap < ((float)n * fit2));
 }

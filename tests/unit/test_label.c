@@ -513,8 +513,22 @@ static void test_exchange_check(void **state)
     /* C as far from A as from B: the exchange cannot be seen */
     xchg_setup(s, sk_vec3(0.02f, 0.06f, 0.0f), swapped, none);
     xchg_none();
-    /* no third label on the segment */
+    /* no third label on the segment, and no point for it: nothing */
     xchg_setup(s, c, two, none);
+    T.obs_state[2] = SK_OBS_INVALID;
+    xchg_none();
+    /* no third label, but C's point unlabeled: it stands in for C */
+    xchg_setup(s, c, two, none);
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.marker_obs[1], 1);
+    assert_int_equal(T.obs_label[2], SK_LABEL_NONE); /* stage 2's to give */
+    /* ... not when another unlabeled point fits C's distances as they are */
+    xchg_setup(s, c, two, none);
+    add_obs(sk_vec3_add(T.obs[1], sk_vec3(-0.06f, 0.0f, 0.0f))); /* 60 mm from A's point (AC), 72.1 from B's */
     xchg_none();
     /* the third marker rides another segment */
     xchg_setup(s, c, swapped, none);
@@ -530,9 +544,11 @@ static void test_exchange_check(void **state)
     assert_int_equal(sk_label_exchange_check(&T), 0);
     assert_int_equal(sk_label_exchange_check(&T), 0);
     assert_int_equal(sk_label_exchange_check(&T), 0);
-    T.marker_obs[2] = -1;
+    T.marker_obs[2] = -1; /* C and its point gone for a frame */
     T.obs_label[2] = SK_LABEL_NONE;
+    T.obs_state[2] = SK_OBS_INVALID;
     assert_int_equal(sk_label_exchange_check(&T), 0);
+    T.obs_state[2] = SK_OBS_VALID;
     T.marker_obs[2] = 2;
     T.obs_label[2] = 2;
     for (k = 0; k < 3U; k++) {
