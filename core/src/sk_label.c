@@ -36,6 +36,9 @@
 #define SK_XCHG_FIT_M 0.003f
 #define SK_XCHG_RATIO 0.25f
 #define SK_XCHG_FRAMES 4U
+/* an unlabeled point stands in for the third marker only when no point fits
+ * its distances to the two labels as they are within this (m) */
+#define SK_XCHG_POINT_OFF_M 0.015f
 /* A candidate rides a segment while its offset there spreads less than
  * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
  * follows, it starts over. Segments it follows besides the one it rides by
@@ -697,8 +700,9 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
 /* A segment that holds only the labels of a and b: an unlabeled point
  * stands in for each unlabeled marker c of the segment. The point that fits
  * c's distances to a and b exchanged best is taken, when it fits them
- * within fit2 and no unlabeled point fits them as they are within off2; its
- * two terms are added to *keep and *swap. Returns the markers counted. */
+ * within fit2 and no unlabeled point fits them as they are within off2
+ * (SK_XCHG_POINT_OFF_M); its two terms are added to *keep and *swap.
+ * Returns the markers counted. */
 static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2,
                                      float *keep, float *swap)
 {
@@ -740,7 +744,7 @@ static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t
  * offsets clearly better than their own? Distances to the segment's other
  * labels (or, with none, to unlabeled points: exchange_point_terms) against
  * the slow offsets' distances (both free of the pose). */
-static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2)
+static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2, float point_off2)
 {
     const sk_marker_t *ma = &t->marker[a];
     const sk_marker_t *mb = &t->marker[b];
@@ -763,7 +767,7 @@ static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float o
         }
     }
     if (n == 0U) {
-        n = exchange_point_terms(t, a, b, off2, fit2, &keep, &swap);
+        n = exchange_point_terms(t, a, b, point_off2, fit2, &keep, &swap);
     }
     return (n > 0U) && (keep > ((float)n * off2)) && (swap < (SK_XCHG_RATIO * keep)) && (swap < ((float)n * fit2));
 }
@@ -783,6 +787,7 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
     float k2 = sk_length_scale2(t);
     float off2 = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
     float fit2 = SK_XCHG_FIT_M * SK_XCHG_FIT_M * k2;
+    float point_off2 = SK_XCHG_POINT_OFF_M * SK_XCHG_POINT_OFF_M * k2;
     uint32_t done = 0U;
     uint32_t a;
     uint32_t b;
@@ -792,7 +797,7 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
         if ((ma->active != 0U) && (t->marker_obs[a] >= 0)) {
             for (b = 0U; (b < t->n_markers) && (hit < 0); b++) {
                 if ((b != a) && (t->marker[b].active != 0U) && (t->marker_obs[b] >= 0) &&
-                    (t->marker[b].segment == ma->segment) && exchange_fits(t, a, b, off2, fit2)) {
+                    (t->marker[b].segment == ma->segment) && exchange_fits(t, a, b, off2, fit2, point_off2)) {
                     hit = (int32_t)b;
                 }
             }

@@ -517,7 +517,9 @@ static void test_exchange_check(void **state)
     xchg_setup(s, c, two, none);
     T.obs_state[2] = SK_OBS_INVALID;
     xchg_none();
-    /* no third label, but C's point unlabeled: it stands in for C */
+    /* no third label, but C's point unlabeled: it stands in for C (as the
+     * labels are, it misses C's distances by 12.1 mm twice: 17.1 mm, over
+     * SK_XCHG_POINT_OFF_M) */
     xchg_setup(s, c, two, none);
     for (k = 0; k < 3U; k++) {
         assert_int_equal(sk_label_exchange_check(&T), 0);
@@ -526,6 +528,15 @@ static void test_exchange_check(void **state)
     assert_int_equal(T.marker_obs[0], 0);
     assert_int_equal(T.marker_obs[1], 1);
     assert_int_equal(T.obs_label[2], SK_LABEL_NONE); /* stage 2's to give */
+    /* C at (10, 60, 0) mm: AC 60.8, BC 67.1 mm. Labeled, C shows the exchange
+     * (8.9 mm as the labels are); as a stand-in point that is too little */
+    xchg_setup(s, sk_vec3(0.01f, 0.06f, 0.0f), swapped, none);
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    xchg_setup(s, sk_vec3(0.01f, 0.06f, 0.0f), two, none);
+    xchg_none();
     /* ... not when another unlabeled point fits C's distances as they are */
     xchg_setup(s, c, two, none);
     add_obs(sk_vec3_add(T.obs[1], sk_vec3(-0.06f, 0.0f, 0.0f))); /* 60 mm from A's point (AC), 72.1 from B's */
