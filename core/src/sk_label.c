@@ -703,18 +703,18 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
  * within fit2 and no unlabeled point fits them as they are within off2
  * (SK_XCHG_POINT_OFF_M); its two terms are added to *keep and *swap.
  * Returns the markers counted. */
-static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2,
-                                     float *keep, float *swap)
+static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t b, const uint8_t *seg_m,
+                                     uint32_t n_seg, float off2, float fit2, float *keep, float *swap)
 {
     const sk_marker_t *ma = &t->marker[a];
     const sk_marker_t *mb = &t->marker[b];
     sk_vec3_t za = t->obs[t->marker_obs[a]];
     sk_vec3_t zb = t->obs[t->marker_obs[b]];
     uint32_t n = 0U;
-    uint32_t c;
-    for (c = 0U; c < t->n_markers; c++) {
-        if ((c != a) && (c != b) && (t->marker_obs[c] < 0) && (t->marker[c].active != 0U) &&
-            (t->marker[c].segment == ma->segment)) {
+    uint32_t k;
+    for (k = 0U; k < n_seg; k++) {
+        uint32_t c = seg_m[k];
+        if ((c != a) && (c != b) && (t->marker_obs[c] < 0)) {
             float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
             float off_bc = sk_vec3_dist(mb->off_slow_m, t->marker[c].off_slow_m);
             float best_keep = -1.0f;
@@ -740,11 +740,13 @@ static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t
     return n;
 }
 
-/* Do the points of markers a and b (labeled, one segment) fit each other's
- * offsets clearly better than their own? Distances to the segment's other
- * labels (or, with none, to unlabeled points: exchange_point_terms) against
- * the slow offsets' distances (both free of the pose). */
-static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float off2, float fit2, float point_off2)
+/* Do the points of markers a and b (labeled, one segment; its active
+ * markers seg_m[0 .. n_seg)) fit each other's offsets clearly better than
+ * their own? Distances to the segment's other labels (or, with none, to
+ * unlabeled points: exchange_point_terms) against the slow offsets'
+ * distances (both free of the pose). */
+static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, const uint8_t *seg_m, uint32_t n_seg,
+                          float off2, float fit2, float point_off2)
 {
     const sk_marker_t *ma = &t->marker[a];
     const sk_marker_t *mb = &t->marker[b];
@@ -753,10 +755,11 @@ static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float o
     float keep = 0.0f;
     float swap = 0.0f;
     uint32_t n = 0U;
-    uint32_t c;
-    for (c = 0U; c < t->n_markers; c++) {
+    uint32_t k;
+    for (k = 0U; k < n_seg; k++) {
+        uint32_t c = seg_m[k];
         int16_t oc = t->marker_obs[c];
-        if ((c != a) && (c != b) && (oc >= 0) && (t->marker[c].segment == ma->segment)) {
+        if ((c != a) && (c != b) && (oc >= 0)) {
             float dac = sk_vec3_dist(za, t->obs[oc]);
             float dbc = sk_vec3_dist(zb, t->obs[oc]);
             float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
@@ -767,7 +770,7 @@ static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, float o
         }
     }
     if (n == 0U) {
-        n = exchange_point_terms(t, a, b, point_off2, fit2, &keep, &swap);
+        n = exchange_point_terms(t, a, b, seg_m, n_seg, point_off2, fit2, &keep, &swap);
     }
     return (n > 0U) && (keep > ((float)n * off2)) && (swap < (SK_XCHG_RATIO * keep)) && (swap < ((float)n * fit2));
 }
@@ -788,16 +791,48 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
     float off2 = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
     float fit2 = SK_XCHG_FIT_M * SK_XCHG_FIT_M * k2;
     float point_off2 = SK_XCHG_POINT_OFF_M * SK_XCHG_POINT_OFF_M * k2;
+    /* the active markers by segment, in index order within each */
+    uint8_t by_seg[SK_MAX_MARKERS];
+    uint8_t first[SK_MAX_SEGMENTS + 1U];
     uint32_t done = 0U;
     uint32_t a;
     uint32_t b;
+    uint32_t s;
+    for (s = 0U; s <= SK_MAX_SEGMENTS; s++) {
+        first[s] = 0U;
+    }
+    for (a = 0U; a < t->n_markers; a++) {
+        if ((t->marker[a].active != 0U) && (t->marker[a].segment < SK_MAX_SEGMENTS)) {
+            first[t->marker[a].segment + 1U]++;
+        }
+    }
+    for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+        first[s + 1U] = (uint8_t)(first[s + 1U] + first[s]);
+    }
+    {
+        uint8_t fill[SK_MAX_SEGMENTS];
+        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+            fill[s] = first[s];
+        }
+        for (a = 0U; a < t->n_markers; a++) {
+            uint32_t sg = t->marker[a].segment;
+            if ((t->marker[a].active != 0U) && (sg < SK_MAX_SEGMENTS)) {
+                by_seg[fill[sg]] = (uint8_t)a;
+                fill[sg]++;
+            }
+        }
+    }
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
         int32_t hit = -1;
-        if ((ma->active != 0U) && (t->marker_obs[a] >= 0)) {
-            for (b = 0U; (b < t->n_markers) && (hit < 0); b++) {
-                if ((b != a) && (t->marker[b].active != 0U) && (t->marker_obs[b] >= 0) &&
-                    (t->marker[b].segment == ma->segment) && exchange_fits(t, a, b, off2, fit2, point_off2)) {
+        if ((ma->active != 0U) && (t->marker_obs[a] >= 0) && (ma->segment < SK_MAX_SEGMENTS)) {
+            const uint8_t *seg_m = &by_seg[first[ma->segment]];
+            uint32_t n_seg = (uint32_t)first[ma->segment + 1U] - (uint32_t)first[ma->segment];
+            uint32_t k;
+            for (k = 0U; (k < n_seg) && (hit < 0); k++) {
+                b = seg_m[k];
+                if ((b != a) && (t->marker_obs[b] >= 0) &&
+                    exchange_fits(t, a, b, seg_m, n_seg, off2, fit2, point_off2)) {
                     hit = (int32_t)b;
                 }
             }
