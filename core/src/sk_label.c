@@ -740,39 +740,71 @@ static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t
     return n;
 }
 
-/* Do the points of markers a and b (labeled, one segment; its active
- * markers seg_m[0 .. n_seg)) fit each other's offsets clearly better than
- * their own? Distances to the segment's other labels (or, with none, to
- * unlabeled points: exchange_point_terms) against the slow offsets'
- * distances (both free of the pose). */
-static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, const uint8_t *seg_m, uint32_t n_seg,
-                          float off2, float fit2, float point_off2)
+/* Do the labeled markers i and j of a segment fit each other's offsets
+ * clearly better than their own? The segment's active markers are seg_m[0
+ * .. n), their pairwise distances dz (points; negative: not both labeled)
+ * and dr (slow offsets), n x n each. Distances to the segment's other
+ * labels (or, with none, to unlabeled points: exchange_point_terms) against
+ * the offsets' distances (both free of the pose). */
+static bool exchange_fits(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *dz,
+                          const float *dr, uint32_t i, uint32_t j, const float *lim2)
 {
-    const sk_marker_t *ma = &t->marker[a];
-    const sk_marker_t *mb = &t->marker[b];
-    sk_vec3_t za = t->obs[t->marker_obs[a]];
-    sk_vec3_t zb = t->obs[t->marker_obs[b]];
     float keep = 0.0f;
     float swap = 0.0f;
     uint32_t n = 0U;
     uint32_t k;
     for (k = 0U; k < n_seg; k++) {
-        uint32_t c = seg_m[k];
-        int16_t oc = t->marker_obs[c];
-        if ((c != a) && (c != b) && (oc >= 0)) {
-            float dac = sk_vec3_dist(za, t->obs[oc]);
-            float dbc = sk_vec3_dist(zb, t->obs[oc]);
-            float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
-            float off_bc = sk_vec3_dist(mb->off_slow_m, t->marker[c].off_slow_m);
+        float dac = dz[(i * n_seg) + k];
+        float dbc = dz[(j * n_seg) + k];
+        if ((k != i) && (k != j) && (dac >= 0.0f) && (dbc >= 0.0f)) {
+            float off_ac = dr[(i * n_seg) + k];
+            float off_bc = dr[(j * n_seg) + k];
             keep += ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
             swap += ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
             n++;
         }
     }
     if (n == 0U) {
-        n = exchange_point_terms(t, a, b, seg_m, n_seg, point_off2, fit2, &keep, &swap);
+        n = exchange_point_terms(t, seg_m[i], seg_m[j], seg_m, n_seg, lim2[2], lim2[1], &keep, &swap);
     }
-    return (n > 0U) && (keep > ((float)n * off2)) && (swap < (SK_XCHG_RATIO * keep)) && (swap < ((float)n * fit2));
+    return (n > 0U) && (keep > ((float)n * lim2[0])) && (swap < (SK_XCHG_RATIO * keep)) &&
+           (swap < ((float)n * lim2[1]));
+}
+
+/* The exchange check of one segment (its active markers seg_m[0 .. n)):
+ * hit[] gets, for each labeled one, the first marker of the segment (index
+ * order) its label looks exchanged with. The pairwise distances go to
+ * t->cost (scratch until the next assignment). */
+static void exchange_segment(sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *lim2, int16_t *hit)
+{
+    float *dz = t->cost;
+    float *dr = &t->cost[(size_t)n_seg * (size_t)n_seg];
+    uint32_t i;
+    uint32_t j;
+    for (i = 0U; i < n_seg; i++) {
+        const sk_marker_t *mi = &t->marker[seg_m[i]];
+        int16_t oi = t->marker_obs[seg_m[i]];
+        dz[(i * n_seg) + i] = -1.0f;
+        dr[(i * n_seg) + i] = 0.0f;
+        for (j = i + 1U; j < n_seg; j++) {
+            int16_t oj = t->marker_obs[seg_m[j]];
+            float d = ((oi >= 0) && (oj >= 0)) ? sk_vec3_dist(t->obs[oi], t->obs[oj]) : -1.0f;
+            float r = sk_vec3_dist(mi->off_slow_m, t->marker[seg_m[j]].off_slow_m);
+            dz[(i * n_seg) + j] = d;
+            dz[(j * n_seg) + i] = d;
+            dr[(i * n_seg) + j] = r;
+            dr[(j * n_seg) + i] = r;
+        }
+    }
+    for (i = 0U; i < n_seg; i++) {
+        if (t->marker_obs[seg_m[i]] >= 0) {
+            for (j = 0U; (j < n_seg) && (hit[seg_m[i]] < 0); j++) {
+                if ((j != i) && (t->marker_obs[seg_m[j]] >= 0) && exchange_fits(t, seg_m, n_seg, dz, dr, i, j, lim2)) {
+                    hit[seg_m[i]] = (int16_t)seg_m[j];
+                }
+            }
+        }
+    }
 }
 
 /* The exchange check [skeltrack] (docs/algorithms.md 3.2b), after the return
@@ -783,72 +815,71 @@ static bool exchange_fits(const sk_tracker_t *t, uint32_t a, uint32_t b, const u
  * distances to the segment's other labels do: a marker's distance to another
  * on its segment is fixed, whatever the pose. A pair that fits exchanged
  * (SK_XCHG_*) in SK_XCHG_FRAMES frames in a row is exchanged back. Needs a
- * third label on the segment, and distances that differ: two markers alone,
- * or equally far from the others, cannot be told apart this way. */
+ * third label on the segment (or its point, exchange_point_terms), and
+ * distances that differ: two markers alone, or equally far from the others,
+ * cannot be told apart this way. A segment with more active markers than
+ * the scratch holds two n x n tables of (SK_MAX_MARKERS * SK_MAX_OBS: 64 at
+ * the default sizes) is checked over its first ones. */
 uint32_t sk_label_exchange_check(sk_tracker_t *t)
 {
     float k2 = sk_length_scale2(t);
-    float off2 = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
-    float fit2 = SK_XCHG_FIT_M * SK_XCHG_FIT_M * k2;
-    float point_off2 = SK_XCHG_POINT_OFF_M * SK_XCHG_POINT_OFF_M * k2;
+    /* before, after, and before for a stand-in point, squared */
+    float lim2[3];
     /* the active markers by segment, in index order within each */
     uint8_t by_seg[SK_MAX_MARKERS];
     uint8_t first[SK_MAX_SEGMENTS + 1U];
+    uint8_t fill[SK_MAX_SEGMENTS];
+    int16_t hit[SK_MAX_MARKERS];
+    uint32_t n_cap = 1U;
     uint32_t done = 0U;
     uint32_t a;
-    uint32_t b;
     uint32_t s;
+    lim2[0] = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
+    lim2[1] = SK_XCHG_FIT_M * SK_XCHG_FIT_M * k2;
+    lim2[2] = SK_XCHG_POINT_OFF_M * SK_XCHG_POINT_OFF_M * k2;
+    while ((n_cap < SK_MAX_MARKERS) && ((2U * (n_cap + 1U) * (n_cap + 1U)) <= (SK_MAX_MARKERS * SK_MAX_OBS))) {
+        n_cap++;
+    }
     for (s = 0U; s <= SK_MAX_SEGMENTS; s++) {
         first[s] = 0U;
     }
     for (a = 0U; a < t->n_markers; a++) {
+        hit[a] = -1;
         if ((t->marker[a].active != 0U) && (t->marker[a].segment < SK_MAX_SEGMENTS)) {
             first[t->marker[a].segment + 1U]++;
         }
     }
     for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
         first[s + 1U] = (uint8_t)(first[s + 1U] + first[s]);
+        fill[s] = first[s];
     }
-    {
-        uint8_t fill[SK_MAX_SEGMENTS];
-        for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
-            fill[s] = first[s];
+    for (a = 0U; a < t->n_markers; a++) {
+        uint32_t sg = t->marker[a].segment;
+        if ((t->marker[a].active != 0U) && (sg < SK_MAX_SEGMENTS)) {
+            by_seg[fill[sg]] = (uint8_t)a;
+            fill[sg]++;
         }
-        for (a = 0U; a < t->n_markers; a++) {
-            uint32_t sg = t->marker[a].segment;
-            if ((t->marker[a].active != 0U) && (sg < SK_MAX_SEGMENTS)) {
-                by_seg[fill[sg]] = (uint8_t)a;
-                fill[sg]++;
-            }
+    }
+    for (s = 0U; s < SK_MAX_SEGMENTS; s++) {
+        uint32_t n_seg = (uint32_t)first[s + 1U] - (uint32_t)first[s];
+        if (n_seg >= 2U) {
+            exchange_segment(t, &by_seg[first[s]], (n_seg < n_cap) ? n_seg : n_cap, lim2, hit);
         }
     }
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
-        int32_t hit = -1;
-        if ((ma->active != 0U) && (t->marker_obs[a] >= 0) && (ma->segment < SK_MAX_SEGMENTS)) {
-            const uint8_t *seg_m = &by_seg[first[ma->segment]];
-            uint32_t n_seg = (uint32_t)first[ma->segment + 1U] - (uint32_t)first[ma->segment];
-            uint32_t k;
-            for (k = 0U; (k < n_seg) && (hit < 0); k++) {
-                b = seg_m[k];
-                if ((b != a) && (t->marker_obs[b] >= 0) &&
-                    exchange_fits(t, a, b, seg_m, n_seg, off2, fit2, point_off2)) {
-                    hit = (int32_t)b;
-                }
-            }
-        }
-        if (hit < 0) {
+        if (hit[a] < 0) {
             ma->xchg_run = 0U;
-        } else if ((ma->xchg_run > 0U) && (ma->xchg_with == (uint8_t)hit)) {
+        } else if ((ma->xchg_run > 0U) && (ma->xchg_with == (uint8_t)hit[a])) {
             ma->xchg_run = (ma->xchg_run < 255U) ? (uint8_t)(ma->xchg_run + 1U) : ma->xchg_run;
         } else {
-            ma->xchg_with = (uint8_t)hit;
+            ma->xchg_with = (uint8_t)hit[a];
             ma->xchg_run = 1U;
         }
     }
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
-        b = ma->xchg_with;
+        uint32_t b = ma->xchg_with;
         if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
             (t->marker[b].xchg_run >= SK_XCHG_FRAMES) && (t->marker[b].xchg_with == (uint8_t)a)) {
             int16_t oa = t->marker_obs[a];
