@@ -324,6 +324,17 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
     return assign_gated(t, pred, gate, n_rows, 1.0f);
 }
 
+/* Markers a and b (both labeled) exchange their points. */
+static void exchange_labels(sk_tracker_t *t, uint32_t a, uint32_t b)
+{
+    int16_t oa = t->marker_obs[a];
+    int16_t ob = t->marker_obs[b];
+    t->marker_obs[a] = ob;
+    t->marker_obs[b] = oa;
+    t->obs_label[oa] = (int16_t)b;
+    t->obs_label[ob] = (int16_t)a;
+}
+
 uint32_t sk_label_swap_check(sk_tracker_t *t)
 {
     uint32_t a;
@@ -348,10 +359,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
                 float swap = sk_vec3_dist2(t->iw.pred[a], t->obs[ob]) + sk_vec3_dist2(t->iw.pred[b], t->obs[oa]);
                 /* the skeleton must clearly prefer the exchange */
                 if ((swap < (0.5f * keep)) && (keep > (0.005f * 0.005f * k2))) {
-                    t->marker_obs[a] = ob;
-                    t->marker_obs[b] = oa;
-                    t->obs_label[oa] = (int16_t)b;
-                    t->obs_label[ob] = (int16_t)a;
+                    exchange_labels(t, a, b);
                     swapped++;
                 }
             }
@@ -697,35 +705,41 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
     return released;
 }
 
-/* A segment that holds only the labels of a and b: an unlabeled point
+/* The two squared misses of markers a and b against a third c, their
+ * points dac, dbc from c's and their offsets off_ac, off_bc from c's: as the
+ * labels are (*keep) and exchanged (*swap). */
+static void exchange_terms(float dac, float dbc, float off_ac, float off_bc, float *keep, float *swap)
+{
+    *keep = ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
+    *swap = ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
+}
+
+/* A segment (active markers seg_m[0 .. n), slow offsets' distances dr)
+ * that holds only the labels of its markers i and j: an unlabeled point
  * stands in for each unlabeled marker c of the segment. The point that fits
- * c's distances to a and b exchanged best is taken, when it fits them
+ * c's distances to i and j exchanged best is taken, when it fits them
  * within fit2 and no unlabeled point fits them as they are within off2
  * (SK_XCHG_POINT_OFF_M); its two terms are added to *keep and *swap.
  * Returns the markers counted. */
-static uint32_t exchange_point_terms(const sk_tracker_t *t, uint32_t a, uint32_t b, const uint8_t *seg_m,
-                                     uint32_t n_seg, float off2, float fit2, float *keep, float *swap)
+static uint32_t exchange_point_terms(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *dr,
+                                     uint32_t i, uint32_t j, float off2, float fit2, float *keep, float *swap)
 {
-    const sk_marker_t *ma = &t->marker[a];
-    const sk_marker_t *mb = &t->marker[b];
-    sk_vec3_t za = t->obs[t->marker_obs[a]];
-    sk_vec3_t zb = t->obs[t->marker_obs[b]];
+    sk_vec3_t za = t->obs[t->marker_obs[seg_m[i]]];
+    sk_vec3_t zb = t->obs[t->marker_obs[seg_m[j]]];
     uint32_t n = 0U;
     uint32_t k;
     for (k = 0U; k < n_seg; k++) {
-        uint32_t c = seg_m[k];
-        if ((c != a) && (c != b) && (t->marker_obs[c] < 0)) {
-            float off_ac = sk_vec3_dist(ma->off_slow_m, t->marker[c].off_slow_m);
-            float off_bc = sk_vec3_dist(mb->off_slow_m, t->marker[c].off_slow_m);
+        if ((k != i) && (k != j) && (t->marker_obs[seg_m[k]] < 0)) {
+            float off_ac = dr[(i * n_seg) + k];
+            float off_bc = dr[(j * n_seg) + k];
             float best_keep = -1.0f;
             float best_swap = -1.0f;
-            uint32_t j;
-            for (j = 0U; j < t->n_valid; j++) {
-                if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
-                    float dac = sk_vec3_dist(za, t->obs[j]);
-                    float dbc = sk_vec3_dist(zb, t->obs[j]);
-                    float k1 = ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
-                    float s1 = ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
+            uint32_t o;
+            for (o = 0U; o < t->n_valid; o++) {
+                if ((t->obs_state[o] == SK_OBS_VALID) && (t->obs_label[o] == SK_LABEL_NONE)) {
+                    float k1;
+                    float s1;
+                    exchange_terms(sk_vec3_dist(za, t->obs[o]), sk_vec3_dist(zb, t->obs[o]), off_ac, off_bc, &k1, &s1);
                     best_keep = ((best_keep < 0.0f) || (k1 < best_keep)) ? k1 : best_keep;
                     best_swap = ((best_swap < 0.0f) || (s1 < best_swap)) ? s1 : best_swap;
                 }
@@ -757,15 +771,16 @@ static bool exchange_fits(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t 
         float dac = dz[(i * n_seg) + k];
         float dbc = dz[(j * n_seg) + k];
         if ((k != i) && (k != j) && (dac >= 0.0f) && (dbc >= 0.0f)) {
-            float off_ac = dr[(i * n_seg) + k];
-            float off_bc = dr[(j * n_seg) + k];
-            keep += ((dac - off_ac) * (dac - off_ac)) + ((dbc - off_bc) * (dbc - off_bc));
-            swap += ((dbc - off_ac) * (dbc - off_ac)) + ((dac - off_bc) * (dac - off_bc));
+            float k1;
+            float s1;
+            exchange_terms(dac, dbc, dr[(i * n_seg) + k], dr[(j * n_seg) + k], &k1, &s1);
+            keep += k1;
+            swap += s1;
             n++;
         }
     }
     if (n == 0U) {
-        n = exchange_point_terms(t, seg_m[i], seg_m[j], seg_m, n_seg, lim2[2], lim2[1], &keep, &swap);
+        n = exchange_point_terms(t, seg_m, n_seg, dr, i, j, lim2[2], lim2[1], &keep, &swap);
     }
     return (n > 0U) && (keep > ((float)n * lim2[0])) && (swap < (SK_XCHG_RATIO * keep)) &&
            (swap < ((float)n * lim2[1]));
@@ -882,12 +897,7 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
         uint32_t b = ma->xchg_with;
         if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
             (t->marker[b].xchg_run >= SK_XCHG_FRAMES) && (t->marker[b].xchg_with == (uint8_t)a)) {
-            int16_t oa = t->marker_obs[a];
-            int16_t ob = t->marker_obs[b];
-            t->marker_obs[a] = ob;
-            t->marker_obs[b] = oa;
-            t->obs_label[ob] = (int16_t)a;
-            t->obs_label[oa] = (int16_t)b;
+            exchange_labels(t, a, b);
             ma->xchg_run = 0U;
             t->marker[b].xchg_run = 0U;
             done++;
