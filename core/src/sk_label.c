@@ -786,6 +786,69 @@ static bool exchange_fits(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t 
            (swap < ((float)n * lim2[1]));
 }
 
+/* Sum over the labeled markers c of a segment (seg_m, n_seg; not j) of
+ * (|z - z_c| - dr[j][c])^2: how z misses marker j's offsets' distances; -1
+ * as soon as one term exceeds lim2 (a cheap reject), or with fewer than two
+ * labels (*n_out gets their number). */
+static float claim_fit(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *dr, uint32_t j,
+                       sk_vec3_t z, float lim2, uint32_t *n_out)
+{
+    float sum = 0.0f;
+    uint32_t n = 0U;
+    uint32_t k;
+    for (k = 0U; (k < n_seg) && (sum >= 0.0f); k++) {
+        int16_t oc = t->marker_obs[seg_m[k]];
+        if ((k != j) && (oc >= 0)) {
+            float e = sk_vec3_dist(z, t->obs[oc]) - dr[(j * n_seg) + k];
+            sum = ((e * e) > lim2) ? -1.0f : (sum + (e * e));
+            n++;
+        }
+    }
+    *n_out = n;
+    return (n >= 2U) ? sum : -1.0f;
+}
+
+/* The claim check [skeltrack] (docs/algorithms.md 3.2c) for the unlabeled
+ * marker j of a segment with at least two labels: the marker of another
+ * segment whose labeled point fits j's offsets' distances to them within
+ * SK_XCHG_FIT_M RMS, when that marker's own distances to its segment's
+ * labels miss by more than SK_XCHG_OFF_M RMS and four times that fit (or it
+ * has no other label to be measured against), and no unlabeled point fits
+ * j's within SK_XCHG_POINT_OFF_M RMS (j's own point may be in view). -1
+ * when there is none. */
+static int32_t claim_from(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *dr, uint32_t j,
+                          const float *lim2)
+{
+    uint32_t seg = t->marker[seg_m[j]].segment;
+    int32_t best = -1;
+    float best_fit = 0.0f;
+    uint32_t n = 0U;
+    uint32_t o;
+    for (o = 0U; o < t->n_valid; o++) {
+        int16_t a = t->obs_label[o];
+        if ((t->obs_state[o] == SK_OBS_VALID) && (a >= 0) && (t->marker[a].segment != seg) &&
+            (t->marker[a].seen_frames < t->marker[seg_m[j]].seen_frames)) {
+            /* every term within n_seg times the limit: no sum can pass beyond it */
+            float fit = claim_fit(t, seg_m, n_seg, dr, j, t->obs[o], (float)n_seg * lim2[1], &n);
+            if ((fit >= 0.0f) && (fit < ((float)n * lim2[1])) && ((best < 0) || (fit < best_fit))) {
+                uint32_t n_a = 0U;
+                float own = offset_distance_mismatch(t, (uint32_t)a, t->obs[o], &n_a);
+                if ((n_a == 0U) || ((own > lim2[0]) && ((fit / (float)n) < (SK_XCHG_RATIO * own)))) {
+                    best = (int32_t)a;
+                    best_fit = fit;
+                }
+            }
+        }
+    }
+    for (o = 0U; (o < t->n_valid) && (best >= 0); o++) {
+        if ((t->obs_state[o] == SK_OBS_VALID) && (t->obs_label[o] == SK_LABEL_NONE)) {
+            float fit = claim_fit(t, seg_m, n_seg, dr, j, t->obs[o], (float)n_seg * lim2[2], &n);
+            best = ((fit >= 0.0f) && (fit < ((float)n * lim2[2]))) ? -1 : best;
+        }
+    }
+    return best;
+}
+
 /* The exchange check of one segment (its active markers seg_m[0 .. n)):
  * hit[] gets, for each labeled one, the first marker of the segment (index
  * order) its label looks exchanged with. The pairwise distances go to
@@ -818,6 +881,10 @@ static void exchange_segment(sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_s
                     hit[seg_m[i]] = (int16_t)seg_m[j];
                 }
             }
+        } else if (t->marker[seg_m[i]].active != 0U) {
+            hit[seg_m[i]] = (int16_t)claim_from(t, seg_m, n_seg, dr, i, lim2);
+        } else {
+            /* inactive */
         }
     }
 }
@@ -847,6 +914,7 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
     int16_t hit[SK_MAX_MARKERS];
     uint32_t n_cap = 1U;
     uint32_t done = 0U;
+    uint32_t claimed = 0U;
     uint32_t a;
     uint32_t s;
     lim2[0] = SK_XCHG_OFF_M * SK_XCHG_OFF_M * k2;
@@ -895,16 +963,28 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
     for (a = 0U; a < t->n_markers; a++) {
         sk_marker_t *ma = &t->marker[a];
         uint32_t b = ma->xchg_with;
-        if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
-            (t->marker[b].xchg_run >= SK_XCHG_FRAMES) && (t->marker[b].xchg_with == (uint8_t)a)) {
+        if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b < t->n_markers) && (t->marker_obs[a] < 0) &&
+            (t->marker_obs[b] >= 0) && (t->marker[b].segment != ma->segment)) {
+            /* a claims b's point */
+            int16_t o = t->marker_obs[b];
+            t->marker_obs[b] = -1;
+            t->marker_obs[a] = o;
+            t->obs_label[o] = (int16_t)a;
+            ma->xchg_run = 0U;
+            claimed++;
+        } else if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
+                   (t->marker[b].xchg_run >= SK_XCHG_FRAMES) && (t->marker[b].xchg_with == (uint8_t)a)) {
             exchange_labels(t, a, b);
             ma->xchg_run = 0U;
             t->marker[b].xchg_run = 0U;
             done++;
+        } else {
+            /* nothing to do */
         }
     }
     t->count.labels_exchanged += done;
-    return done;
+    t->count.labels_claimed += claimed;
+    return done + claimed;
 }
 
 uint32_t sk_label_move_check(sk_tracker_t *t)

@@ -569,6 +569,96 @@ static void test_exchange_check(void **state)
     assert_int_equal(T.marker_obs[0], 0);
 }
 
+/* The claim check: the hand's A, B, C as in xchg_setup, all points right but
+ * C's point held by marker D of the forearm (offset (0, 0, 0.2) m there).
+ * With e_off, a forearm marker E labeled on a new point whose distance to
+ * C's point is e_dist against |R_D - R_E| = 0.1 m. */
+static void claim_setup(int32_t s, int32_t s2, bool with_e, float e_dist)
+{
+    static const int16_t two_right[3] = {0, 1, -1};
+    xchg_setup(s, sk_vec3(0.0f, 0.06f, 0.0f), two_right, zero());
+    add_marker(T.obs[2], zero(), 1U);
+    T.marker[3].segment = (uint8_t)s2;
+    T.marker[3].off_slow_m = sk_vec3(0.0f, 0.0f, 0.2f);
+    T.marker[3].off_m = T.marker[3].off_slow_m;
+    T.marker_obs[3] = 2;
+    T.obs_label[2] = 3;
+    if (with_e) {
+        add_marker(zero(), zero(), 1U);
+        T.marker[4].segment = (uint8_t)s2;
+        T.marker[4].off_slow_m = sk_vec3(0.0f, 0.0f, 0.1f);
+        T.marker[4].off_m = T.marker[4].off_slow_m;
+        add_obs(sk_vec3_add(T.obs[2], sk_vec3(0.0f, 0.0f, e_dist)));
+        T.marker_obs[4] = 3;
+        T.obs_label[3] = 4;
+    }
+}
+
+/* SK_XCHG_FRAMES claim checks that must leave every label where it is */
+static void claim_none(void)
+{
+    uint32_t k;
+    for (k = 0; k < 6U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(T.count.labels_claimed, 0);
+    assert_int_equal(T.marker_obs[2], -1);
+}
+
+static void test_claim_check(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    int32_t s2 = sk_model_find_segment(m, "l_forearm");
+    uint32_t k;
+    (void)state;
+    assert_true((s >= 0) && (s2 >= 0));
+    /* C's point fits C's distances to A and B exactly, D has nothing to be
+     * measured against: C takes it in the fourth frame, not before */
+    claim_setup(s, s2, false, 0.0f);
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+        assert_int_equal(T.marker_obs[3], 2);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[2], 2);
+    assert_int_equal(T.obs_label[2], 2);
+    assert_int_equal(T.marker_obs[3], -1);
+    assert_int_equal(T.count.labels_claimed, 1);
+    assert_int_equal(T.count.labels_exchanged, 0);
+    for (k = 0; k < 6U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    /* D's distance to E misses its offsets' by 20 mm: claimed too */
+    claim_setup(s, s2, true, 0.12f);
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[2], 2);
+    /* ... but not when it fits them (D's 4 mm, under SK_XCHG_OFF_M) */
+    claim_setup(s, s2, true, 0.104f);
+    claim_none();
+    /* the point 4 mm off C's distances (over SK_XCHG_FIT_M): nothing */
+    claim_setup(s, s2, false, 0.0f);
+    T.obs[2].x += 0.004f; /* 56.0 and 68.8 mm from A and B: 26.9 mm^2 over 2 x 9 */
+    claim_none();
+    /* one label left on the hand: nothing */
+    claim_setup(s, s2, false, 0.0f);
+    T.marker_obs[1] = -1;
+    T.obs_label[1] = SK_LABEL_NONE;
+    claim_none();
+    /* an unlabeled point fits C's distances within SK_XCHG_POINT_OFF_M: C
+     * may be there, nothing */
+    claim_setup(s, s2, false, 0.0f);
+    add_obs(sk_vec3_add(T.obs[2], sk_vec3(0.0f, 0.0f, 0.01f)));
+    claim_none();
+    /* C on the forearm too: not this check's (the exchange check's) */
+    claim_setup(s, s2, false, 0.0f);
+    T.marker[2].segment = (uint8_t)s2;
+    claim_none();
+}
+
 /* The return check before the solve: a stage-1 label whose point lies where
  * a returning marker of the same segment is predicted (and far from its own
  * prediction) is given up at once, for stage 2 to decide; not when the point
@@ -783,6 +873,7 @@ int main(void)
         cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_return_check),
         cmocka_unit_test(test_exchange_check),
+        cmocka_unit_test(test_claim_check),
         cmocka_unit_test(test_hold_free),
         cmocka_unit_test(test_candidates),
     };

@@ -202,6 +202,7 @@ typedef struct {
     uint32_t swaps_fixed;      /* stage-1 label exchanges the skeleton asked for */
     uint32_t labels_moved;     /* labels moved to a neighbouring marker of their segment after the solve */
     uint32_t labels_exchanged; /* pairs of labels of a segment exchanged back by their distances (before the solve) */
+    uint32_t labels_claimed;   /* points taken from another segment's label by their distances (before the solve) */
     uint32_t labels_released;  /* stage-1 labels given up for a returning marker of the segment */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
