@@ -28,6 +28,9 @@
 #define LOST_FIT_TOL_M 0.01f
 /* ... seen for this long (s): a returning marker needs no new_marker_s */
 #define LOST_RETURN_S 0.05f
+/* the swap check's half pairs: the unlabeled point at a pair's distance
+ * from its labeled marker's point, within this (m) */
+#define SK_HALF_TOL_M 0.010f
 /* the exchange check: the labels of two markers of a segment, as they are,
  * miss the offsets' distances to the segment's other labels by more than
  * SK_XCHG_OFF_M RMS, exchanged by at most SK_XCHG_FIT_M and by less than
@@ -335,6 +338,70 @@ static void exchange_labels(sk_tracker_t *t, uint32_t a, uint32_t b)
     t->obs_label[ob] = (int16_t)a;
 }
 
+/* The swap check's half pairs [skeltrack] (docs/algorithms.md 3.2): marker a
+ * labeled in stage 1, b of its segment seen in the last frame but left
+ * without a point, their slow offsets less than near apart, and exactly
+ * one unlabeled point z' at their distance from a's point (within
+ * SK_HALF_TOL_M). When a's point lies on b's side of z' as the predictions
+ * t->iw.pred show the pair (z_a - z' against pred_a - pred_b, more than
+ * 120 degrees apart), a took b's point: a gets z', b a's point. The
+ * directions, not the distances, decide: a fast limb overshoots both
+ * predictions alike. Returns the pairs exchanged. */
+static uint32_t half_pair_swaps(sk_tracker_t *t, float near2, float k2)
+{
+    uint32_t swapped = 0U;
+    float tol = SK_HALF_TOL_M * sqrtf(k2);
+    uint8_t done[SK_MAX_MARKERS];
+    uint32_t b;
+    for (b = 0U; b < t->n_markers; b++) {
+        done[b] = 0U;
+    }
+    for (b = 0U; b < t->n_markers; b++) {
+        const sk_marker_t *mb = &t->marker[b];
+        uint32_t a;
+        bool open = (mb->active != 0U) && (mb->seen_last != 0U) && (t->marker_obs[b] < 0);
+        for (a = 0U; (a < t->n_markers) && open; a++) {
+            int16_t oa = t->marker_obs[a];
+            const sk_marker_t *ma = &t->marker[a];
+            float dr2 = (oa >= 0) ? sk_vec3_dist2(ma->off_slow_m, mb->off_slow_m) : near2;
+            if ((a != b) && (done[a] == 0U) && (ma->segment == mb->segment) && (ma->seen_last != 0U) &&
+                (dr2 < near2)) {
+                float dr = sqrtf(dr2);
+                float lo = (dr > tol) ? ((dr - tol) * (dr - tol)) : 0.0f;
+                float hi = (dr + tol) * (dr + tol);
+                int32_t found = -1;
+                uint32_t n_found = 0U;
+                uint32_t o;
+                for (o = 0U; o < t->n_valid; o++) {
+                    if ((t->obs_state[o] == SK_OBS_VALID) && (t->obs_label[o] == SK_LABEL_NONE)) {
+                        float d2 = sk_vec3_dist2(t->obs[o], t->obs[oa]);
+                        if ((d2 > lo) && (d2 < hi)) {
+                            found = (int32_t)o;
+                            n_found++;
+                        }
+                    }
+                }
+                if (n_found == 1U) {
+                    sk_vec3_t d = sk_vec3_sub(t->obs[oa], t->obs[found]);
+                    sk_vec3_t e = sk_vec3_sub(ma->pos_m, mb->pos_m);
+                    float de = sk_vec3_dot(d, e);
+                    if ((de < 0.0f) && ((4.0f * de * de) > (sk_vec3_norm2(d) * sk_vec3_norm2(e)))) {
+                        t->marker_obs[a] = (int16_t)found;
+                        t->obs_label[found] = (int16_t)a;
+                        t->marker_obs[b] = oa;
+                        t->obs_label[oa] = (int16_t)b;
+                        open = false;
+                        done[a] = 1U;
+                        done[b] = 1U;
+                        swapped++;
+                    }
+                }
+            }
+        }
+    }
+    return swapped;
+}
+
 uint32_t sk_label_swap_check(sk_tracker_t *t)
 {
     uint32_t a;
@@ -365,6 +432,7 @@ uint32_t sk_label_swap_check(sk_tracker_t *t)
             }
         }
     }
+    swapped += half_pair_swaps(t, near2, k2);
     t->count.swaps_fixed += swapped;
     return swapped;
 }

@@ -570,7 +570,8 @@ static void test_exchange_check(void **state)
 }
 
 /* The claim check: the hand's A, B, C as in xchg_setup, all points right but
- * C's point held by marker D of the forearm (offset (0, 0, 0.2) m there).
+ * C's point held by marker D of the forearm (offset (0, 0, 0.2) m there),
+ * labeled in 10 frames against C's 100.
  * With e_off, a forearm marker E labeled on a new point whose distance to
  * C's point is e_dist against |R_D - R_E| = 0.1 m. */
 static void claim_setup(int32_t s, int32_t s2, bool with_e, float e_dist)
@@ -583,6 +584,8 @@ static void claim_setup(int32_t s, int32_t s2, bool with_e, float e_dist)
     T.marker[3].off_m = T.marker[3].off_slow_m;
     T.marker_obs[3] = 2;
     T.obs_label[2] = 3;
+    T.marker[2].seen_frames = 100U; /* C has the longer record of labels */
+    T.marker[3].seen_frames = 10U;
     if (with_e) {
         add_marker(zero(), zero(), 1U);
         T.marker[4].segment = (uint8_t)s2;
@@ -653,10 +656,80 @@ static void test_claim_check(void **state)
     claim_setup(s, s2, false, 0.0f);
     add_obs(sk_vec3_add(T.obs[2], sk_vec3(0.0f, 0.0f, 0.01f)));
     claim_none();
+    /* D labeled longer than C: D keeps it */
+    claim_setup(s, s2, false, 0.0f);
+    T.marker[3].seen_frames = 100U;
+    claim_none();
     /* C on the forearm too: not this check's (the exchange check's) */
     claim_setup(s, s2, false, 0.0f);
     T.marker[2].segment = (uint8_t)s2;
     claim_none();
+}
+
+/* The swap check's half pairs: two left-foot markers A, B with slow offsets
+ * 31 mm apart, both seen in the last frame at pa, pb (B 31 mm along -x of
+ * A, as the pair stood). This frame A's label sits on the point at B's side
+ * and the other point, 31 mm away on A's side, is unlabeled; B found none. */
+static void half_setup(int32_t s, sk_vec3_t za, sk_vec3_t zb)
+{
+    sk_vec3_t pa = sk_vec3(0.50f, 0.20f, 0.10f);
+    sk_vec3_t pb = sk_vec3(0.469f, 0.20f, 0.10f);
+    fresh();
+    add_marker(pa, zero(), 1U);
+    add_marker(pb, zero(), 1U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[1].segment = (uint8_t)s;
+    T.marker[0].off_slow_m = sk_vec3(0.0f, 0.0f, 0.0f);
+    T.marker[1].off_slow_m = sk_vec3(0.031f, 0.0f, 0.0f);
+    T.marker[0].off_m = T.marker[0].off_slow_m;
+    T.marker[1].off_m = T.marker[1].off_slow_m;
+    add_obs(za); /* A's true point, unlabeled */
+    add_obs(zb); /* B's true point, labeled A */
+    T.marker_obs[0] = 1;
+    T.obs_label[1] = 0;
+}
+
+static void test_half_pair_swap(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_foot");
+    /* the pair moved 120 mm and turned 20 degrees; its points 31 mm apart */
+    sk_vec3_t za = sk_vec3(0.62f, 0.25f, 0.12f);
+    sk_vec3_t zb = sk_vec3_add(za, sk_vec3(-0.0291f, -0.0106f, 0.0f));
+    (void)state;
+    assert_true(s >= 0);
+    /* A sits on B's side: exchanged at once, B gets A's point */
+    half_setup(s, za, zb);
+    assert_int_equal(sk_label_swap_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.marker_obs[1], 1);
+    assert_int_equal(T.obs_label[0], 0);
+    assert_int_equal(T.obs_label[1], 1);
+    /* A on its own side (the points the other way round): nothing */
+    half_setup(s, zb, za);
+    T.marker_obs[0] = 1; /* A labeled on za, now at obs 1 */
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 1);
+    assert_int_equal(T.marker_obs[1], -1);
+    /* the pair turned 90 degrees (not over 120): nothing */
+    half_setup(s, za, sk_vec3_add(za, sk_vec3(0.0f, -0.031f, 0.0f)));
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    /* the unlabeled point 12 mm too far (over SK_HALF_TOL_M): nothing */
+    half_setup(s, sk_vec3_add(zb, sk_vec3(0.0431f * 0.9397f, 0.0431f * 0.3420f, 0.0f)), zb);
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    /* two unlabeled points at the distance, both on A's side: nothing */
+    half_setup(s, za, zb);
+    add_obs(sk_vec3_add(zb, sk_vec3(0.0268f, -0.0155f, 0.0f)));
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    /* B not seen in the last frame: nothing */
+    half_setup(s, za, zb);
+    T.marker[1].seen_last = 0U;
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    /* B on another segment: nothing */
+    half_setup(s, za, zb);
+    T.marker[1].segment = (uint8_t)sk_model_find_segment(m, "l_shank");
+    assert_int_equal(sk_label_swap_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 1);
 }
 
 /* The return check before the solve: a stage-1 label whose point lies where
@@ -874,6 +947,7 @@ int main(void)
         cmocka_unit_test(test_return_check),
         cmocka_unit_test(test_exchange_check),
         cmocka_unit_test(test_claim_check),
+        cmocka_unit_test(test_half_pair_swap),
         cmocka_unit_test(test_hold_free),
         cmocka_unit_test(test_candidates),
     };
