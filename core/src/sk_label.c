@@ -499,7 +499,7 @@ static int32_t candidate_rides(const sk_candidate_t *c, const sk_model_t *m, con
  * this frame on marker m's segment and the distances of m's offset to theirs
  * (pose-free: distances within one rigid segment do not depend on its pose);
  * *n_out partners. 0 with no partner. */
-static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3_t z, uint32_t *n_out)
+static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3_t z, bool slow, uint32_t *n_out)
 {
     const sk_marker_t *mk = &t->marker[m];
     float sum = 0.0f;
@@ -510,7 +510,8 @@ static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3
         int16_t o = t->marker_obs[k];
         if ((k != m) && (pk->active != 0U) && (pk->segment == mk->segment) && (o >= 0) &&
             ((uint32_t)o < t->n_valid)) {
-            float e = sk_vec3_dist(z, t->obs[o]) - sk_vec3_dist(mk->off_m, pk->off_m);
+            float e = sk_vec3_dist(z, t->obs[o]) -
+                      (slow ? sk_vec3_dist(mk->off_slow_m, pk->off_slow_m) : sk_vec3_dist(mk->off_m, pk->off_m));
             sum += e * e;
             n++;
         }
@@ -525,7 +526,7 @@ static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3
 static bool lost_fits_partners(const sk_tracker_t *t, uint32_t m, sk_vec3_t z)
 {
     uint32_t n = 0U;
-    float e = offset_distance_mismatch(t, m, z, &n);
+    float e = offset_distance_mismatch(t, m, z, false, &n);
     float tol = ((n >= 2U) ? LOST_FIT_TOL_M : (0.5f * LOST_FIT_TOL_M)) * t->params.length_scale;
     return (n >= 1U) && (e < (tol * tol));
 }
@@ -581,8 +582,8 @@ static int32_t lost_marker_near(const sk_tracker_t *t, sk_vec3_t z)
     if ((best >= 0) && !(bd < (0.5f * second))) {
         uint32_t nb = 0U;
         uint32_t ns = 0U;
-        float eb = offset_distance_mismatch(t, (uint32_t)best, z, &nb);
-        float es = (sec >= 0) ? offset_distance_mismatch(t, (uint32_t)sec, z, &ns) : 0.0f;
+        float eb = offset_distance_mismatch(t, (uint32_t)best, z, false, &nb);
+        float es = (sec >= 0) ? offset_distance_mismatch(t, (uint32_t)sec, z, false, &ns) : 0.0f;
         float tol2 = LOST_DIST_TOL_M * LOST_DIST_TOL_M * sk_length_scale2(t);
         if ((nb > 0U) && (ns > 0U) && (eb < tol2) && (eb < (0.25f * es))) {
             /* best fits its segment's markers, the other does not */
@@ -900,7 +901,7 @@ static int32_t claim_from(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t 
             float fit = claim_fit(t, seg_m, n_seg, dr, j, t->obs[o], (float)n_seg * lim2[1], &n);
             if ((fit >= 0.0f) && (fit < ((float)n * lim2[1])) && ((best < 0) || (fit < best_fit))) {
                 uint32_t n_a = 0U;
-                float own = offset_distance_mismatch(t, (uint32_t)a, t->obs[o], &n_a);
+                float own = offset_distance_mismatch(t, (uint32_t)a, t->obs[o], true, &n_a);
                 if ((n_a == 0U) || ((own > lim2[0]) && ((fit / (float)n) < (SK_XCHG_RATIO * own)))) {
                     best = (int32_t)a;
                     best_fit = fit;
