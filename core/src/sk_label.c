@@ -865,16 +865,18 @@ static float claim_fit(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_s
     float sum = 0.0f;
     uint32_t n = 0U;
     uint32_t k;
-    for (k = 0U; (k < n_seg) && (sum >= 0.0f); k++) {
+    bool within = true;
+    for (k = 0U; (k < n_seg) && within; k++) {
         int16_t oc = t->marker_obs[seg_m[k]];
         if ((k != j) && (oc >= 0)) {
             float e = sk_vec3_dist(z, t->obs[oc]) - dr[(j * n_seg) + k];
-            sum = ((e * e) > lim2) ? -1.0f : (sum + (e * e));
+            within = (e * e) <= lim2;
+            sum += e * e;
             n++;
         }
     }
     *n_out = n;
-    return (n >= 2U) ? sum : -1.0f;
+    return (within && (n >= 2U)) ? sum : -1.0f;
 }
 
 /* The claim check [skeltrack] (docs/algorithms.md 3.2c) for the unlabeled
