@@ -31,6 +31,8 @@
 /* the swap check's half pairs: the unlabeled point at a pair's distance
  * from its labeled marker's point, within this (m) */
 #define SK_HALF_TOL_M 0.010f
+/* ... and when its direction is turned by more than acos(sqrt(this)) from the pair's (0.64: 143 degrees) */
+#define SK_HALF_COS2 0.64f
 /* the exchange check: the labels of two markers of a segment, as they are,
  * miss the offsets' distances to the segment's other labels by more than
  * SK_XCHG_OFF_M RMS, exchanged by at most SK_XCHG_FIT_M and by less than
@@ -342,11 +344,11 @@ static void exchange_labels(sk_tracker_t *t, uint32_t a, uint32_t b)
  * labeled in stage 1, b of its segment seen in the last frame but left
  * without a point, their slow offsets less than near apart, and exactly
  * one unlabeled point z' at their distance from a's point (within
- * SK_HALF_TOL_M). When a's point lies on b's side of z' as the predictions
- * t->iw.pred show the pair (z_a - z' against pred_a - pred_b, more than
- * 120 degrees apart), a took b's point: a gets z', b a's point. The
- * directions, not the distances, decide: a fast limb overshoots both
- * predictions alike. Returns the pairs exchanged. */
+ * SK_HALF_TOL_M). When z_a - z' points against the pair as it stood in the
+ * last frame (pos_a - pos_b; more than 143 degrees apart, SK_HALF_COS2), a
+ * took b's point: a gets z', b a's point. The directions, not the
+ * distances, decide: a fast limb overshoots both predictions alike. Each
+ * marker takes part in one exchange a frame. Returns the pairs exchanged. */
 static uint32_t half_pair_swaps(sk_tracker_t *t, float near2, float k2)
 {
     uint32_t swapped = 0U;
@@ -385,7 +387,7 @@ static uint32_t half_pair_swaps(sk_tracker_t *t, float near2, float k2)
                     sk_vec3_t d = sk_vec3_sub(t->obs[oa], t->obs[found]);
                     sk_vec3_t e = sk_vec3_sub(ma->pos_m, mb->pos_m);
                     float de = sk_vec3_dot(d, e);
-                    if ((de < 0.0f) && ((4.0f * de * de) > (sk_vec3_norm2(d) * sk_vec3_norm2(e)))) {
+                    if ((de < 0.0f) && ((de * de) > (SK_HALF_COS2 * sk_vec3_norm2(d) * sk_vec3_norm2(e)))) {
                         t->marker_obs[a] = (int16_t)found;
                         t->obs_label[found] = (int16_t)a;
                         t->marker_obs[b] = oa;

@@ -600,10 +600,7 @@ static void claim_setup(int32_t s, int32_t s2, bool with_e, float e_dist)
 /* SK_XCHG_FRAMES claim checks that must leave every label where it is */
 static void claim_none(void)
 {
-    uint32_t k;
-    for (k = 0; k < 6U; k++) {
-        assert_int_equal(sk_label_exchange_check(&T), 0);
-    }
+    xchg_none();
     assert_int_equal(T.count.labels_claimed, 0);
     assert_int_equal(T.marker_obs[2], -1);
 }
@@ -711,7 +708,7 @@ static void test_half_pair_swap(void **state)
     assert_int_equal(sk_label_swap_check(&T), 0);
     assert_int_equal(T.marker_obs[0], 1);
     assert_int_equal(T.marker_obs[1], -1);
-    /* the pair turned 90 degrees (not over 120): nothing */
+    /* the pair turned 90 degrees (not over 143): nothing */
     half_setup(s, za, sk_vec3_add(za, sk_vec3(0.0f, -0.031f, 0.0f)));
     assert_int_equal(sk_label_swap_check(&T), 0);
     /* the unlabeled point 12 mm too far (over SK_HALF_TOL_M): nothing */
