@@ -44,8 +44,10 @@ uint32_t sk_label_reacquire(sk_tracker_t *t, float gate_m, sk_vec3_t *shift_out)
 uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m);
 /* largest common shift the re-acquisition follows (a capture volume) */
 #define SK_REACQ_SHIFT_MAX_M 50.0f
-/* Exchange stage-1 labels of nearby markers on different segments when the
- * skeleton's prediction clearly prefers it; returns the exchanges made. */
+/* Exchange stage-1 labels of nearby markers when the skeleton's prediction
+ * clearly prefers it, and a label on the wrong one of two close markers of a
+ * segment whose other found no point (half pairs, by the pair's direction);
+ * returns the exchanges made. */
 uint32_t sk_label_swap_check(sk_tracker_t *t);
 /* Before the solve (predictions from t->pose_pred): a stage-1 label whose
  * point lies clearly nearer where a returning marker of the same segment
@@ -55,7 +57,9 @@ uint32_t sk_label_return_check(sk_tracker_t *t);
 /* Before the solve, from distances alone: two labels of a segment whose
  * points' distances to the segment's other labels fit each other's offsets
  * clearly better than their own, SK_XCHG_FRAMES frames in a row, are
- * exchanged; returns the exchanges made. */
+ * exchanged; an unlabeled marker whose offsets' distances to two labels of
+ * its segment a point of another segment's marker fits takes it (the claim
+ * check); returns the exchanges and claims made. */
 uint32_t sk_label_exchange_check(sk_tracker_t *t);
 /* After a solve (t->frames at this frame's pose): a label whose point lies
  * far from its marker (SK_MOVE_MIN_M) and clearly nearer where an unlabeled

@@ -329,6 +329,15 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
     return assign_gated(t, pred, gate, n_rows, 1.0f);
 }
 
+/* Marker a's label (a point) goes to marker b, which had none. */
+static void move_label(sk_tracker_t *t, uint32_t a, uint32_t b)
+{
+    int16_t o = t->marker_obs[a];
+    t->marker_obs[a] = -1;
+    t->marker_obs[b] = o;
+    t->obs_label[o] = (int16_t)b;
+}
+
 /* Markers a and b (both labeled) exchange their points. */
 static void exchange_labels(sk_tracker_t *t, uint32_t a, uint32_t b)
 {
@@ -365,9 +374,10 @@ static uint32_t half_pair_swaps(sk_tracker_t *t, float near2, float k2)
         for (a = 0U; (a < t->n_markers) && open; a++) {
             int16_t oa = t->marker_obs[a];
             const sk_marker_t *ma = &t->marker[a];
-            float dr2 = (oa >= 0) ? sk_vec3_dist2(ma->off_slow_m, mb->off_slow_m) : near2;
-            if ((a != b) && (done[a] == 0U) && (ma->segment == mb->segment) && (ma->seen_last != 0U) &&
-                (dr2 < near2)) {
+            bool pair = (oa >= 0) && (a != b) && (done[a] == 0U) && (ma->segment == mb->segment) &&
+                        (ma->seen_last != 0U);
+            float dr2 = pair ? sk_vec3_dist2(ma->off_slow_m, mb->off_slow_m) : near2;
+            if (dr2 < near2) {
                 float dr = sqrtf(dr2);
                 float lo = (dr > tol) ? ((dr - tol) * (dr - tol)) : 0.0f;
                 float hi = (dr + tol) * (dr + tol);
@@ -388,10 +398,9 @@ static uint32_t half_pair_swaps(sk_tracker_t *t, float near2, float k2)
                     sk_vec3_t e = sk_vec3_sub(ma->pos_m, mb->pos_m);
                     float de = sk_vec3_dot(d, e);
                     if ((de < 0.0f) && ((de * de) > (SK_HALF_COS2 * sk_vec3_norm2(d) * sk_vec3_norm2(e)))) {
+                        move_label(t, a, b);
                         t->marker_obs[a] = (int16_t)found;
                         t->obs_label[found] = (int16_t)a;
-                        t->marker_obs[b] = oa;
-                        t->obs_label[oa] = (int16_t)b;
                         open = false;
                         done[a] = 1U;
                         done[b] = 1U;
@@ -499,8 +508,9 @@ static int32_t candidate_rides(const sk_candidate_t *c, const sk_model_t *m, con
 
 /* Mean squared mismatch between the distances of z to the markers labeled in
  * this frame on marker m's segment and the distances of m's offset to theirs
- * (pose-free: distances within one rigid segment do not depend on its pose);
- * *n_out partners. 0 with no partner. */
+ * (the slow offsets R^ when slow, else the fast R; pose-free: distances
+ * within one rigid segment do not depend on its pose); *n_out partners. 0
+ * with no partner. */
 static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3_t z, bool slow, uint32_t *n_out)
 {
     const sk_marker_t *mk = &t->marker[m];
@@ -1039,10 +1049,7 @@ uint32_t sk_label_exchange_check(sk_tracker_t *t)
         if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b < t->n_markers) && (t->marker_obs[a] < 0) &&
             (t->marker_obs[b] >= 0) && (t->marker[b].segment != ma->segment)) {
             /* a claims b's point */
-            int16_t o = t->marker_obs[b];
-            t->marker_obs[b] = -1;
-            t->marker_obs[a] = o;
-            t->obs_label[o] = (int16_t)a;
+            move_label(t, b, a);
             ma->xchg_run = 0U;
             claimed++;
         } else if ((ma->xchg_run >= SK_XCHG_FRAMES) && (b > a) && (b < t->n_markers) &&
@@ -1097,9 +1104,7 @@ uint32_t sk_label_move_check(sk_tracker_t *t)
             }
             if (ma->move_run >= SK_MOVE_FRAMES) {
                 ma->move_run = 0U;
-                t->marker_obs[a] = -1;
-                t->marker_obs[ub] = oa;
-                t->obs_label[oa] = (int16_t)ub;
+                move_label(t, a, ub);
                 t->marker[ub].move_run = 0U;
                 moved++;
             }
