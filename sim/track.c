@@ -331,6 +331,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_int(&j, "limb_searches", s->counters.limb_searches);
     json_int(&j, "innovations_rejected", s->counters.innovations_rejected);
     json_int(&j, "cloud_shifts_followed", s->counters.shifts);
+    json_int(&j, "segment_shifts", s->counters.segment_shifts);
     json_int(&j, "capacity_frames", s->counters.capacity_frames);
     json_int(&j, "time_frames", s->counters.time_frames);
     json_int(&j, "empty_frames", s->counters.empty_frames);

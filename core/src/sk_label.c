@@ -44,6 +44,18 @@
 /* an unlabeled point stands in for the third marker only when no point fits
  * its distances to the two labels as they are within this (m) */
 #define SK_XCHG_POINT_OFF_M 0.015f
+/* Stage 1's segment shift (docs/algorithms.md 3.1): a segment with at least
+ * SK_SEG_SHIFT_ROWS rows whose velocity predictions miss their points moves
+ * them by one translation when that explains (a point within
+ * SK_SEG_SHIFT_TOL_M of a shifted prediction) at least SK_SEG_SHIFT_AGREE
+ * rows and more than no shift does. Of a segment, its first
+ * SK_SEG_SHIFT_MAX_ROWS rows and SK_SEG_SHIFT_MAX_PTS points near them are
+ * looked at (bounds the work and the stack). */
+#define SK_SEG_SHIFT_ROWS 3U
+#define SK_SEG_SHIFT_AGREE 2U
+#define SK_SEG_SHIFT_TOL_M 0.015f
+#define SK_SEG_SHIFT_MAX_ROWS 8U
+#define SK_SEG_SHIFT_MAX_PTS 24U
 /* A candidate rides a segment while its offset there spreads less than
  * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
  * follows, it starts over. Segments it follows besides the one it rides by
@@ -200,6 +212,141 @@ static void clear_labels(sk_tracker_t *t)
     }
 }
 
+/* Rows rr[0 .. nr) of one segment, their predictions moved by c: how many
+ * have one of the points pp[0 .. np) within tol2 (squared), the sum of those
+ * squared distances in *sse and the mean of those residuals in *mean. */
+static uint32_t shift_inliers(const sk_tracker_t *t, const sk_vec3_t *pred, const uint8_t *rr, uint32_t nr,
+                              const int16_t *pp, uint32_t np, sk_vec3_t c, float tol2, float *sse, sk_vec3_t *mean)
+{
+    uint32_t k;
+    uint32_t j;
+    uint32_t n = 0U;
+    sk_vec3_t acc = sk_vec3(0.0f, 0.0f, 0.0f);
+    *sse = 0.0f;
+    for (k = 0U; k < nr; k++) {
+        sk_vec3_t p = sk_vec3_add(pred[rr[k]], c);
+        float bd = tol2;
+        int32_t bj = -1;
+        for (j = 0U; j < np; j++) {
+            float d2 = sk_vec3_dist2(p, t->obs[pp[j]]);
+            if (d2 < bd) {
+                bd = d2;
+                bj = (int32_t)pp[j];
+            }
+        }
+        if (bj >= 0) {
+            n++;
+            *sse += bd;
+            acc = sk_vec3_add(acc, sk_vec3_sub(t->obs[bj], p));
+        }
+    }
+    *mean = (n > 0U) ? sk_vec3_scale(acc, 1.0f / (float)n) : acc;
+    return n;
+}
+
+/* Whether every row rr[0 .. nr) has some valid point within tol2 (squared)
+ * of its prediction: then no shift can explain more (the usual case, so
+ * each row stops at its first such point). */
+static bool rows_explained(const sk_tracker_t *t, const sk_vec3_t *pred, const uint8_t *rr, uint32_t nr, float tol2)
+{
+    bool all = true;
+    uint32_t k;
+    uint32_t j;
+    for (k = 0U; (k < nr) && all; k++) {
+        bool hit = false;
+        for (j = 0U; (j < t->n_valid) && !hit; j++) {
+            hit = (t->obs_state[j] == SK_OBS_VALID) && (sk_vec3_dist2(pred[rr[k]], t->obs[j]) < tol2);
+        }
+        all = hit;
+    }
+    return all;
+}
+
+/* The segment shift [skeltrack] (docs/algorithms.md 3.1) of segment sg's
+ * stage-1 rows: the translation, tried from every row to every point in its
+ * gate, that explains most rows (then: the lowest sum of squares), refined
+ * by the mean residual of the rows it explains; applied to pred[] when it
+ * explains at least SK_SEG_SHIFT_AGREE rows and more than no shift does.
+ * Returns true when it was applied. */
+static bool segment_shift(const sk_tracker_t *t, sk_vec3_t *pred, const float *gate, uint32_t n_rows, uint32_t sg)
+{
+    uint8_t rr[SK_SEG_SHIFT_MAX_ROWS];
+    int16_t pp[SK_SEG_SHIFT_MAX_PTS];
+    float tol2 = SK_SEG_SHIFT_TOL_M * SK_SEG_SHIFT_TOL_M * sk_length_scale2(t);
+    float reach = 0.0f;
+    float best_sse = 0.0f;
+    sk_vec3_t best = sk_vec3(0.0f, 0.0f, 0.0f);
+    sk_vec3_t best_mean = sk_vec3(0.0f, 0.0f, 0.0f);
+    uint32_t nr = 0U;
+    uint32_t np = 0U;
+    uint32_t n0 = 0U;
+    uint32_t best_n = 0U;
+    uint32_t i;
+    uint32_t j;
+    bool open = false;
+    for (i = 0U; (i < n_rows) && (nr < SK_SEG_SHIFT_MAX_ROWS); i++) {
+        if (t->marker[t->rows[i]].segment == sg) {
+            rr[nr] = (uint8_t)i;
+            reach = (gate[i] > reach) ? gate[i] : reach;
+            nr++;
+        }
+    }
+    if ((nr >= SK_SEG_SHIFT_ROWS) && !rows_explained(t, pred, rr, nr, tol2)) {
+        /* a shift moves a prediction by less than the largest gate: only
+         * points that near any row can explain one */
+        float r = reach + (SK_SEG_SHIFT_TOL_M * t->params.length_scale);
+        uint8_t hit[SK_SEG_SHIFT_MAX_ROWS];
+        for (i = 0U; i < nr; i++) {
+            hit[i] = 0U;
+        }
+        for (j = 0U; (j < t->n_valid) && (np < SK_SEG_SHIFT_MAX_PTS); j++) {
+            bool near = false;
+            for (i = 0U; (i < nr) && (t->obs_state[j] == SK_OBS_VALID); i++) {
+                float d2 = sk_vec3_dist2(pred[rr[i]], t->obs[j]);
+                near = near || (d2 < (r * r));
+                hit[i] = (d2 < tol2) ? 1U : hit[i];
+            }
+            if (near) {
+                pp[np] = (int16_t)j;
+                np++;
+            }
+        }
+        for (i = 0U; i < nr; i++) {
+            n0 += hit[i];
+        }
+        /* a shift is kept only if it explains more rows than none does, so
+         * the best is sought among those alone */
+        best_n = n0;
+        best_sse = -1.0f;
+        open = true;
+    }
+    for (i = 0U; (i < nr) && open; i++) {
+        float g2 = gate[rr[i]] * gate[rr[i]];
+        for (j = 0U; j < np; j++) {
+            sk_vec3_t c = sk_vec3_sub(t->obs[pp[j]], pred[rr[i]]);
+            if (sk_vec3_dot(c, c) < g2) {
+                float sse = 0.0f;
+                sk_vec3_t mean;
+                uint32_t n = shift_inliers(t, pred, rr, nr, pp, np, c, tol2, &sse, &mean);
+                if ((n > best_n) || ((n == best_n) && (n > n0) && (sse < best_sse))) {
+                    best_n = n;
+                    best_sse = sse;
+                    best = c;
+                    best_mean = mean;
+                }
+            }
+        }
+    }
+    open = open && (best_n >= SK_SEG_SHIFT_AGREE) && (best_n > n0);
+    if (open) {
+        sk_vec3_t c = sk_vec3_add(best, best_mean);
+        for (i = 0U; i < nr; i++) {
+            pred[rr[i]] = sk_vec3_add(pred[rr[i]], c);
+        }
+    }
+    return open;
+}
+
 sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
 {
     uint32_t n_rows = 0U;
@@ -208,6 +355,7 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
     sk_vec3_t shift = sk_vec3(0.0f, 0.0f, 0.0f);
     sk_vec3_t *pred = t->iw.pred;
     float *gate = t->iw.gate;
+    uint8_t per_seg[SK_MAX_SEGMENTS];
     for (m = 0U; m < t->n_markers; m++) {
         const sk_marker_t *mk = &t->marker[m];
         if ((mk->active != 0U) && (mk->seen_last != 0U)) {
@@ -222,6 +370,21 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
     /* a marker left without a point costs more than a match at its gate's
      * edge: two markers of a pair each matched a little off beat one matched
      * close and the other left out (docs/algorithms.md 2) */
+    /* a fast limb's markers miss their velocity predictions by about the
+     * same step (a hand at 30 Hz: 30-40 mm, its markers 40 mm apart); one
+     * translation a segment takes most of it out (docs/algorithms.md 3.1) */
+    for (m = 0U; m < SK_MAX_SEGMENTS; m++) {
+        per_seg[m] = 0U;
+    }
+    for (m = 0U; m < n_rows; m++) {
+        uint32_t sg = t->marker[t->rows[m]].segment;
+        per_seg[sg] = (per_seg[sg] < 255U) ? (uint8_t)(per_seg[sg] + 1U) : per_seg[sg];
+    }
+    for (m = 0U; m < t->model.n_segments; m++) {
+        if ((per_seg[m] >= SK_SEG_SHIFT_ROWS) && segment_shift(t, pred, gate, n_rows, m)) {
+            t->count.segment_shifts++;
+        }
+    }
     made = assign_gated(t, pred, gate, n_rows, t->params.gate_miss_k);
     if ((n_rows >= 4U) && ((2U * made) < n_rows)) {
         /* most predictions found nothing: try them shifted by the cloud's

@@ -132,6 +132,59 @@ static void test_pred_gate_speed(void **state)
     assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
 }
 
+/* Stage 1's segment shift: three markers of a hand 36-40 mm apart, moving
+ * 6 m/s, whose points all lie 36 mm off their velocity predictions (one
+ * hidden). Alone, the assignment gives the hidden marker's neighbour's point
+ * away (C takes A's, A is left out: cheaper than two matches at 36 mm); one
+ * translation explains A and B at once and both are right. Not with two
+ * rows on the segment, and not when no shift explains more than none. */
+static void seg_setup(int32_t s, sk_vec3_t e, uint32_t n_on_seg)
+{
+    sk_vec3_t c0 = sk_vec3(0.3f, -0.2f, 1.1f);
+    sk_vec3_t off[3] = {{0.0f, 0.0f, 0.0f}, {0.04f, 0.0f, 0.0f}, {0.02f, 0.035f, 0.0f}};
+    sk_vec3_t back = sk_vec3(-0.06f, 0.0f, 0.0f);
+    uint32_t k;
+    fresh();
+    for (k = 0U; k < 3U; k++) {
+        add_marker(sk_vec3_add(sk_vec3_add(c0, off[k]), back), sk_vec3(6.0f, 0.0f, 0.0f), 1U);
+        T.marker[k].segment = (uint8_t)((k < n_on_seg) ? s : 0);
+    }
+    add_obs(sk_vec3_add(sk_vec3_add(c0, off[0]), e)); /* A's point */
+    add_obs(sk_vec3_add(sk_vec3_add(c0, off[1]), e)); /* B's point; C hidden */
+}
+
+static void test_segment_shift(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    sk_vec3_t e = sk_vec3(0.03f, 0.02f, 0.0f);
+    (void)state;
+    assert_true(s > 0);
+    /* shifted: A and B right, C left out */
+    seg_setup(s, e, 3U);
+    assert_true(T.params.gate_pred_m == 0.03f);
+    assert_true(T.params.gate_speed_k == 0.5f);
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.marker_obs[1], 1);
+    assert_int_equal(T.marker_obs[2], -1);
+    assert_int_equal(T.count.segment_shifts, 1);
+    /* C on another segment (two rows on the hand): no shift, and the
+     * assignment alone gives C A's point */
+    seg_setup(s, e, 2U);
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.count.segment_shifts, 0);
+    assert_int_equal(T.marker_obs[2], 0);
+    assert_int_equal(T.marker_obs[0], -1);
+    /* the points 12 mm off (within the 15 mm): no shift explains more than
+     * none, nothing moves, and the labels are right */
+    seg_setup(s, sk_vec3(0.012f, 0.0f, 0.0f), 3U);
+    sk_label_stage_pred(&T);
+    assert_int_equal(T.count.segment_shifts, 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    assert_int_equal(T.marker_obs[1], 1);
+}
+
 /* a pair of markers 3 cm apart whose points both fall 2.4 cm short of their
  * predictions (a foot decelerating at heel strike): matched each to its own
  * (2 x 2.4^2 = 11.5 cm^2), not the front marker to the back one's point 0.6
@@ -935,6 +988,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_pred_gate),
         cmocka_unit_test(test_pred_gate_speed),
+        cmocka_unit_test(test_segment_shift),
         cmocka_unit_test(test_pred_pair_miss_cost),
         cmocka_unit_test(test_pred_only_seen_active),
         cmocka_unit_test(test_pred_optimal_not_greedy),

@@ -206,6 +206,7 @@ typedef struct {
     uint32_t labels_released;  /* stage-1 labels given up for a returning marker of the segment */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
+    uint32_t segment_shifts;   /* segments whose stage-1 predictions were moved by one translation */
     uint32_t reacquisitions;   /* frames where the body was found again by ICP of the skeleton */
     uint32_t limbs_reacquired; /* lost limbs found again by ICP of their joints */
     uint32_t limb_searches;    /* searches for a lost limb (found or not) */
