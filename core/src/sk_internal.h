@@ -29,7 +29,9 @@ void sk_kalman_marker_alts(sk_marker_t *mk, const sk_model_t *m, const sk_frames
 void sk_kalman_seg_partners(sk_tracker_t *t, uint32_t seg);
 
 /* sk_label.c: labeling of t->obs into t->obs_label (paper V-A). */
-/* Stage 1; returns the common shift of the cloud it applied (zero mostly). */
+/* Stage 1 (each segment's predictions first moved by its segment shift,
+ * when one explains more rows); returns the common shift of the cloud it
+ * applied (zero mostly). */
 sk_vec3_t sk_label_stage_pred(sk_tracker_t *t);
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t);
 /* Re-acquisition: clear every label, then label every active marker from its

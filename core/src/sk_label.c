@@ -3,7 +3,8 @@
  *
  * Stage 1 assigns observations to the markers seen in the previous frame,
  * by squared distance to the position their velocity predicts (optimal
- * assignment, gated). Stage 2 assigns the leftovers to the other markers by
+ * assignment, gated; a segment's predictions first moved by one
+ * translation when that explains more of them). Stage 2 assigns the leftovers to the other markers by
  * distance to where the current skeleton estimate puts them (reappearing
  * markers). What is left is a ghost; a ghost that persists on the body for
  * new_marker_s becomes a new marker (capacity permitting).
@@ -367,9 +368,6 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
             n_rows++;
         }
     }
-    /* a marker left without a point costs more than a match at its gate's
-     * edge: two markers of a pair each matched a little off beat one matched
-     * close and the other left out (docs/algorithms.md 2) */
     /* a fast limb's markers miss their velocity predictions by about the
      * same step (a hand at 30 Hz: 30-40 mm, its markers 40 mm apart); one
      * translation a segment takes most of it out (docs/algorithms.md 3.1) */
@@ -385,6 +383,9 @@ sk_vec3_t sk_label_stage_pred(sk_tracker_t *t)
             t->count.segment_shifts++;
         }
     }
+    /* a marker left without a point costs more than a match at its gate's
+     * edge: two markers of a pair each matched a little off beat one matched
+     * close and the other left out (docs/algorithms.md 2) */
     made = assign_gated(t, pred, gate, n_rows, t->params.gate_miss_k);
     if ((n_rows >= 4U) && ((2U * made) < n_rows)) {
         /* most predictions found nothing: try them shifted by the cloud's
