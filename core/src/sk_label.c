@@ -4,9 +4,9 @@
  * Stage 1 assigns observations to the markers seen in the previous frame,
  * by squared distance to the position their velocity predicts (optimal
  * assignment, gated; a segment's predictions first moved by one
- * translation when that explains more of them). Stage 2 assigns the leftovers to the other markers by
- * distance to where the current skeleton estimate puts them (reappearing
- * markers). What is left is a ghost; a ghost that persists on the body for
+ * translation when that explains more of them). Stage 2 assigns the
+ * leftovers to the other markers by distance to where the current skeleton
+ * estimate puts them (reappearing markers). What is left is a ghost; a ghost that persists on the body for
  * new_marker_s becomes a new marker (capacity permitting).
  */
 #include "sk_internal.h"
@@ -275,7 +275,8 @@ static bool segment_shift(const sk_tracker_t *t, sk_vec3_t *pred, const float *g
     int16_t pp[SK_SEG_SHIFT_MAX_PTS];
     float tol2 = SK_SEG_SHIFT_TOL_M * SK_SEG_SHIFT_TOL_M * sk_length_scale2(t);
     float reach = 0.0f;
-    float best_sse = 0.0f;
+    /* only read once a shift explaining more than n0 rows has set it */
+    float best_sse = -1.0f;
     sk_vec3_t best = sk_vec3(0.0f, 0.0f, 0.0f);
     sk_vec3_t best_mean = sk_vec3(0.0f, 0.0f, 0.0f);
     uint32_t nr = 0U;
@@ -294,7 +295,9 @@ static bool segment_shift(const sk_tracker_t *t, sk_vec3_t *pred, const float *g
     }
     if ((nr >= SK_SEG_SHIFT_ROWS) && !rows_explained(t, pred, rr, nr, tol2)) {
         /* a shift moves a prediction by less than the largest gate: only
-         * points that near any row can explain one */
+         * points that near any row can explain one. The distances to the
+         * rows are taken again here (rows_explained stops early, the usual
+         * case costs it alone); n0 counts the rows explained unshifted */
         float r = reach + (SK_SEG_SHIFT_TOL_M * t->params.length_scale);
         uint8_t hit[SK_SEG_SHIFT_MAX_ROWS];
         for (i = 0U; i < nr; i++) {
@@ -318,7 +321,6 @@ static bool segment_shift(const sk_tracker_t *t, sk_vec3_t *pred, const float *g
         /* a shift is kept only if it explains more rows than none does, so
          * the best is sought among those alone */
         best_n = n0;
-        best_sse = -1.0f;
         open = true;
     }
     for (i = 0U; (i < nr) && open; i++) {
