@@ -2,10 +2,12 @@
  * cmd_models.c - `skeltrack models [NAME|FILE]`: the built-in skeleton
  * models (one line each), or one model in full: every segment with its
  * parent, bone length, radius, joint limits and role, and every joint with
- * its world position in the rest pose.
+ * its world position in the rest pose. --write FILE writes it as a model
+ * file (docs/model-format.md), its bones scaled by role with --scale.
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -15,7 +17,7 @@
 static void models_help(FILE *f)
 {
     fprintf(f,
-            "usage: skeltrack models [NAME|FILE]\n"
+            "usage: skeltrack models [NAME|FILE] [--write OUT.model [--scale ROLE=F]...]\n"
             "\n"
             "Without an argument: one line per built-in model,\n"
             "  model: NAME body=biped|quadruped segments=N dof=3+3N joints=J height_m=H\n"
@@ -24,7 +26,12 @@ static void models_help(FILE *f)
             "  segment: I NAME parent=P length_m=L radius_m=R lim_lo_deg=X,Y,Z\n"
             "           lim_hi_deg=X,Y,Z role=ROLE side=left|right|mid level=K\n"
             "  joint: I NAME segment=S x=X y=Y z=Z   (world, rest pose, metres, z up)\n"
-            "Exit status: 0 ok, 1 unknown model or bad model file, 2 usage.\n");
+            "--write OUT.model writes the model as a model file (docs/model-format.md) instead;\n"
+            "--scale ROLE=F (repeatable; ROLE trunk neck head forelimb hindlimb tail other)\n"
+            "scales the bones of that role by F in (0.2, 5) first: bone ends, the joints on\n"
+            "them and the bases of their children; the rest pose's lowest point stays where\n"
+            "it was; radii, limits and the reference height are kept (docs/model-format.md).\n"
+            "Exit status: 0 ok, 1 unknown model, bad model file or write error, 2 usage.\n");
 }
 
 static const char *role_name(unsigned role)
@@ -120,10 +127,40 @@ static int print_model(const char *what, const sk_model_t *m)
     return 0;
 }
 
+/* "ROLE=F" into factor[role]; 0 ok, -1 bad. */
+static int parse_scale(const char *arg, float factor[7])
+{
+    static const char *const roles[] = {"trunk", "neck", "head", "forelimb",
+                                        "hindlimb", "tail", "other"};
+    const char *eq = strchr(arg, '=');
+    char *end = NULL;
+    double v;
+    size_t n;
+    int r;
+    if (eq == NULL) {
+        return -1;
+    }
+    n = (size_t)(eq - arg);
+    v = strtod(eq + 1, &end);
+    if (end == eq + 1 || *end != 0 || !(v > 0.2 && v < 5.0)) {
+        return -1;
+    }
+    for (r = 0; r < 7; r++) {
+        if (strlen(roles[r]) == n && strncmp(arg, roles[r], n) == 0) {
+            factor[r] = (float)v;
+            return 0;
+        }
+    }
+    return -1;
+}
+
 int cmd_models(int argc, char **argv)
 {
     static sk_model_t model;
     const char *what = NULL;
+    const char *out = NULL;
+    float factor[7] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    int n_scale = 0;
     char err[256];
     int i;
 
@@ -131,6 +168,20 @@ int cmd_models(int argc, char **argv)
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             models_help(stdout);
             return 0;
+        } else if (strcmp(argv[i], "--write") == 0) {
+            if (i + 1 >= argc) {
+                cli_error("models: --write needs a file name");
+                return 2;
+            }
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--scale") == 0) {
+            if (i + 1 >= argc || parse_scale(argv[i + 1], factor) != 0) {
+                cli_error("models: --scale needs ROLE=F, ROLE one of trunk neck head forelimb hindlimb "
+                          "tail other and F in (0.2, 5)");
+                return 2;
+            }
+            i++;
+            n_scale++;
         } else if (argv[i][0] == '-' && argv[i][1] != 0) {
             cli_error("models: unknown option '%s' (try skeltrack models --help)", argv[i]);
             return 2;
@@ -141,7 +192,15 @@ int cmd_models(int argc, char **argv)
             return 2;
         }
     }
+    if (n_scale > 0 && out == NULL) {
+        cli_error("models: --scale applies to --write only");
+        return 2;
+    }
     if (what == NULL) {
+        if (out != NULL) {
+            cli_error("models: --write needs a model NAME or FILE");
+            return 2;
+        }
         print_list();
         return 0;
     }
@@ -149,6 +208,17 @@ int cmd_models(int argc, char **argv)
     if (model_load_any(what, &model, err, sizeof err) != 0) {
         cli_error("%s: %s", what, err[0] != 0 ? err : "unknown model");
         return 1;
+    }
+    if (out != NULL) {
+        if (n_scale > 0 && model_scale_roles(&model, factor, err, sizeof err) != 0) {
+            cli_error("%s: %s", what, err);
+            return 1;
+        }
+        if (modelfile_write(out, &model, err, sizeof err) != 0) {
+            cli_error("%s: %s", out, err[0] != 0 ? err : "write failed");
+            return 1;
+        }
+        return 0;
     }
     return print_model(what, &model);
 }

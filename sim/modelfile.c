@@ -566,6 +566,69 @@ static void mf_put_deg(FILE *f, float rad)
     fprintf(f, " %s", b);
 }
 
+/* The lowest z of the rest pose's joints and bone ends. */
+static int rest_floor(const sk_model_t *m, float *z_out)
+{
+    static sk_pose_t pose;
+    static sk_frames_t fr;
+    static sk_vec3_t joints[SK_MAX_JOINTS];
+    float z = 1.0e30f;
+    uint32_t i;
+    sk_pose_rest(m, &pose);
+    if (sk_fk(m, &pose, &fr) != SK_OK || sk_fk_joints(m, &fr, joints) != SK_OK) {
+        return -1;
+    }
+    for (i = 0; i < m->n_joints; i++) {
+        z = joints[i].z < z ? joints[i].z : z;
+    }
+    for (i = 0; i < m->n_segments; i++) {
+        sk_vec3_t e = sk_frames_point(&fr, i, m->seg[i].end_m);
+        z = e.z < z ? e.z : z;
+    }
+    *z_out = z;
+    return 0;
+}
+
+int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t errlen)
+{
+    float f[SK_MAX_SEGMENTS];
+    float z0;
+    float z1;
+    uint32_t i;
+    for (i = 0; i < 7U; i++) {
+        if (!(factor[i] > 0.2f && factor[i] < 5.0f)) {
+            sim_err(err, errlen, "scale factor %u out of range (0.2, 5): %g", (unsigned)i, (double)factor[i]);
+            return -1;
+        }
+    }
+    if (sk_model_validate(m) != SK_OK || rest_floor(m, &z0) != 0) {
+        sim_err(err, errlen, "the model does not validate");
+        return -1;
+    }
+    for (i = 0; i < m->n_segments; i++) {
+        f[i] = factor[m->seg[i].role < 7U ? m->seg[i].role : (uint32_t)SK_ROLE_OTHER];
+    }
+    for (i = 0; i < m->n_segments; i++) {
+        m->seg[i].end_m = sk_vec3_scale(m->seg[i].end_m, f[i]);
+        if (m->seg[i].parent >= 0) {
+            m->seg[i].offset_m = sk_vec3_scale(m->seg[i].offset_m, f[m->seg[i].parent]);
+        }
+    }
+    for (i = 0; i < m->n_joints; i++) {
+        m->joint[i].local_m = sk_vec3_scale(m->joint[i].local_m, f[m->joint[i].segment]);
+    }
+    if (rest_floor(m, &z1) != 0) {
+        sim_err(err, errlen, "the scaled model does not validate");
+        return -1;
+    }
+    m->seg[0].offset_m.z += z0 - z1;
+    if (sk_model_validate(m) != SK_OK) {
+        sim_err(err, errlen, "the scaled model does not validate");
+        return -1;
+    }
+    return 0;
+}
+
 int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t errlen)
 {
     FILE *f;

@@ -15,6 +15,15 @@ int modelfile_load(const char *path, sk_model_t *out, char *err, size_t errlen);
 /* Write a model in the same format (round-trips through modelfile_parse). */
 int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t errlen);
 
+/* Scale the bones of each role by factor[role] (SK_ROLE_TRUNK..SK_ROLE_OTHER,
+ * 7 factors in (0.2, 5)): a segment's bone end, the joints in its frame and its
+ * children's bases in its frame; then the root's rest position is moved
+ * vertically so that the rest pose's lowest joint or bone end stays at the
+ * height it had (feet on the floor). Radii, limits and height_m are kept (the
+ * reference height the lengths were given at: the starts fit a subject's
+ * size). Returns 0, or -1 with the reason in err. */
+int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t errlen);
+
 /* Built-in name ("sheep", "human") or a path to a model file. 0 / -1. */
 int model_load_any(const char *name_or_path, sk_model_t *out, char *err, size_t errlen);
 

@@ -399,6 +399,22 @@ static void test_models(void **state)
     assert_non_null(strstr(out_buf, " l_ankle "));
     assert_non_null(strstr(out_buf, " head_end "));
     expect_one_line_error("no-such-model", "models no-such-model");
+    /* --write, with --scale: a model file the tracker reads */
+    {
+        char a[1200];
+        snprintf(a, sizeof a, "models human --write %s/arms.model --scale forelimb=0.9 --scale trunk=1.05",
+                 td_tmpdir());
+        assert_int_equal(run(a), 0);
+        snprintf(a, sizeof a, "models %s/arms.model", td_tmpdir());
+        assert_int_equal(run(a), 0);
+        assert_non_null(strstr(out_buf, "model: human\n"));
+        /* the built-in forearm is 0.255 m long */
+        assert_non_null(strstr(out_buf, " l_forearm parent=l_upperarm length_m=0.230 "));
+    }
+    expect_one_line_error("models", "models human --scale forelimb=0.9");
+    expect_one_line_error("models", "models human --write x.model --scale wing=0.9");
+    expect_one_line_error("models", "models human --write x.model --scale forelimb=9");
+    expect_one_line_error("models", "models --write x.model");
 }
 
 int main(void)

@@ -166,6 +166,85 @@ static void test_builtin_round_trip(void **state)
     }
 }
 
+/* The rest pose's lowest joint or bone end (z). */
+static float rest_low(const sk_model_t *m)
+{
+    static sk_pose_t pose;
+    static sk_frames_t fr;
+    static sk_vec3_t j[SK_MAX_JOINTS];
+    float z = 1.0e30f;
+    uint32_t i;
+    sk_pose_rest(m, &pose);
+    assert_int_equal(sk_fk(m, &pose, &fr), SK_OK);
+    assert_int_equal(sk_fk_joints(m, &fr, j), SK_OK);
+    for (i = 0; i < m->n_joints; i++) {
+        z = j[i].z < z ? j[i].z : z;
+    }
+    for (i = 0; i < m->n_segments; i++) {
+        sk_vec3_t e = sk_frames_point(&fr, i, m->seg[i].end_m);
+        z = e.z < z ? e.z : z;
+    }
+    return z;
+}
+
+static int seg_index(const sk_model_t *m, const char *name)
+{
+    uint32_t i;
+    for (i = 0; i < m->n_segments; i++) {
+        if (strcmp(m->seg[i].name, name) == 0) {
+            return (int)i;
+        }
+    }
+    fail_msg("no segment %s", name);
+    return -1;
+}
+
+/* model_scale_roles (skeltrack models --write --scale): each role's bones by
+ * its factor, children's bases in a scaled frame with it, the feet kept on
+ * the floor; everything else as it was. */
+static void test_scale_roles(void **state)
+{
+    const sk_model_t *h = sk_model_human();
+    sk_model_t m = *h;
+    sk_model_t back;
+    char path[600], err[256] = "";
+    /* trunk neck head forelimb hindlimb tail other */
+    float f[7] = {1.0f, 1.0f, 1.0f, 0.5f, 1.2f, 1.0f, 1.0f};
+    int fa = seg_index(h, "l_forearm");
+    int ua = seg_index(h, "l_upperarm");
+    int th = seg_index(h, "l_thigh");
+    int sh = seg_index(h, "l_shank");
+    int tx = seg_index(h, "thorax");
+    uint32_t i;
+    (void)state;
+    assert_int_equal(model_scale_roles(&m, f, err, sizeof err), 0);
+    assert_float_equal(m.seg[fa].end_m.z, 0.5f * h->seg[fa].end_m.z, 1e-7);
+    assert_float_equal(m.seg[fa].offset_m.z, 0.5f * h->seg[fa].offset_m.z, 1e-7); /* in the upper arm's frame */
+    assert_float_equal(m.seg[ua].offset_m.y, h->seg[ua].offset_m.y, 0.0);         /* the shoulder on the thorax */
+    assert_float_equal(m.seg[th].end_m.z, 1.2f * h->seg[th].end_m.z, 1e-7);
+    assert_float_equal(m.seg[sh].offset_m.z, 1.2f * h->seg[sh].offset_m.z, 1e-7);
+    assert_float_equal(m.seg[tx].end_m.z, h->seg[tx].end_m.z, 0.0);
+    assert_float_equal(m.height_m, h->height_m, 0.0);
+    for (i = 0; i < m.n_segments; i++) {
+        assert_float_equal(m.seg[i].radius_m, h->seg[i].radius_m, 0.0);
+    }
+    /* longer legs lift the pelvis; the feet stay where they were */
+    assert_true(m.seg[0].offset_m.z > h->seg[0].offset_m.z + 0.1f);
+    assert_float_equal(rest_low(&m), rest_low(h), 1e-5);
+    assert_int_equal(sk_model_validate(&m), SK_OK);
+    snprintf(path, sizeof path, "%s/scaled.model", td_tmpdir());
+    assert_int_equal(modelfile_write(path, &m, err, sizeof err), 0);
+    assert_int_equal(modelfile_load(path, &back, err, sizeof err), 0);
+    models_equal(&m, &back);
+    /* out of range: refused, the model untouched */
+    f[3] = 0.1f;
+    back = *h;
+    err[0] = 0;
+    assert_int_equal(model_scale_roles(&back, f, err, sizeof err), -1);
+    assert_non_null(strstr(err, "out of range"));
+    models_equal(&back, h);
+}
+
 static void test_small_and_defaults(void **state)
 {
     sk_model_t m;
@@ -289,6 +368,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_mouse),
         cmocka_unit_test(test_builtin_round_trip),
+        cmocka_unit_test(test_scale_roles),
         cmocka_unit_test(test_small_and_defaults),
         cmocka_unit_test(test_bad_files),
         cmocka_unit_test(test_truncation),
