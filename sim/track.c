@@ -325,6 +325,7 @@ static int write_report(const char *path, const track_opts_t *o, const track_sum
     json_int(&j, "labels_moved", s->counters.labels_moved);
     json_int(&j, "labels_exchanged", s->counters.labels_exchanged);
     json_int(&j, "labels_claimed", s->counters.labels_claimed);
+    json_int(&j, "ids_kept", s->counters.ids_kept);
     json_int(&j, "labels_released", s->counters.labels_released);
     json_int(&j, "reacquired", s->counters.reacquired);
     json_int(&j, "limbs_reacquired", s->counters.limbs_reacquired);

@@ -789,17 +789,56 @@ static bool near_lost_limb(const sk_tracker_t *t, sk_vec3_t z)
     return near;
 }
 
+/* 1 + the marker that held the point at z in the last frame and holds no
+ * point now (its label was dropped or released this frame), 0 when none: a
+ * candidate that starts there is that marker's point going on (docs/
+ * algorithms.md 3.6). Nearest to its last position, within gate_pred_m. */
+static uint8_t last_holder(const sk_tracker_t *t, sk_vec3_t z)
+{
+    uint8_t id = 0U;
+    float bd = t->params.gate_pred_m * t->params.gate_pred_m;
+    uint32_t m;
+    for (m = 0U; m < t->n_markers; m++) {
+        const sk_marker_t *mk = &t->marker[m];
+        if ((mk->active != 0U) && (mk->seen_last != 0U) && (t->marker_obs[m] < 0)) {
+            float d2 = sk_vec3_dist2(z, mk->pos_m);
+            if (d2 < bd) {
+                bd = d2;
+                id = (uint8_t)(m + 1U);
+            }
+        }
+    }
+    return id;
+}
+
 /* A candidate that rode its segment long enough becomes a marker: the lost
- * one it stands in for (old, from lost_marker_near, when >= 0), or a new one
- * (capacity permitting), labeled with observation j of this frame. */
+ * one it stands in for (old, from lost_marker_near, when >= 0), else under
+ * the id of the marker that held its point before it started (when that
+ * one holds none now: a new marker on the candidate's segment, old id), or a
+ * new one (capacity permitting), labeled with observation j of this frame. */
+/* The candidate's holder (last_holder) is still there to take its point:
+ * active, and labeled nowhere this frame. */
+static bool holder_free(const sk_tracker_t *t, const sk_candidate_t *c)
+{
+    uint32_t h = (c->holder > 0U) ? ((uint32_t)c->holder - 1U) : SK_MAX_MARKERS;
+    return (h < t->n_markers) && (t->marker[h].active != 0U) && (t->marker_obs[h] < 0);
+}
+
 static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
 {
     uint32_t id;
     sk_marker_t *mk;
+    bool renew = (old < 0) && holder_free(t, c);
     if (old >= 0) {
         id = (uint32_t)old;
         mk = &t->marker[id];
         t->count.reacquired++;
+    } else if (renew) {
+        id = (uint32_t)c->holder - 1U;
+        mk = &t->marker[id];
+        mk->segment = c->segment;
+        t->count.new_markers++;
+        t->count.ids_kept++;
     } else {
         id = t->n_markers;
         mk = &t->marker[id];
@@ -877,7 +916,8 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                         bool rides = (age_s >= p->new_marker_s) && (rk >= 0) &&
                                      ((lost >= 0) || !near_lost_limb(t, z));
                         bool returns = (lost >= 0) && lost_fits_partners(t, (uint32_t)lost, z);
-                        if ((rides || returns) && (lost != -2) && ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0))) {
+                        if ((rides || returns) && (lost != -2) &&
+                            ((t->n_markers < SK_MAX_MARKERS) || (lost >= 0) || holder_free(t, c))) {
                             if (rk >= 0) {
                                 c->segment = c->seg[rk];
                                 c->local_mean[0] = c->local_mean[rk];
@@ -891,6 +931,7 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
                 for (k = 0U; k < SK_MAX_CANDIDATES; k++) {
                     if ((t->cand[k].active == 0U) && (matched[k] == 0U)) {
                         candidate_start(&t->cand[k], &t->model, &t->frames, z, t_us);
+                        t->cand[k].holder = last_holder(t, z);
                         matched[k] = 1U;
                         break;
                     }

@@ -983,6 +983,67 @@ static void test_candidates(void **state)
     assert_int_equal(T.n_markers, SK_MAX_MARKERS);
 }
 
+/* A marker whose label was dropped from a point that goes on (a start that put
+ * it on the wrong segment) is that point's marker: the candidate that starts
+ * on the point keeps its id when it becomes a marker (docs/algorithms.md
+ * 3.6), on the candidate's segment with the candidate's offset. */
+static void test_candidate_keeps_holder(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t th = sk_model_find_segment(m, "thorax");
+    int32_t ua = sk_model_find_segment(m, "r_upperarm");
+    sk_vec3_t z;
+    int64_t t_us = 1000000;
+    uint32_t i, run;
+    (void)state;
+    for (run = 0; run < 3; run++) {
+        fresh();
+        z = sk_frames_point(&T.frames, (uint32_t)th, sk_vec3(m->seg[th].radius_m, 0.0f, 0.15f));
+        /* marker 0: held z in the last frame, on the upper arm, where the skeleton
+         * puts it 0.3 m from z (no lost marker near z: lost_marker_near finds none) */
+        add_marker(z, zero(), run == 2U ? 0U : 1U);
+        T.marker[0].segment = (uint8_t)ua;
+        T.marker[0].off_m = sk_vec3(0.0f, 0.0f, -0.3f);
+        T.marker[0].off_slow_m = T.marker[0].off_m;
+        assert_true(sk_vec3_dist(z, sk_frames_point(&T.frames, (uint32_t)ua, T.marker[0].off_m)) > 0.2f);
+        for (i = 0; i <= 50; i++, t_us += 10000) { /* a candidate is due at 0.5 s, frame 50 */
+            sk_vec3_t zz[2];
+            uint32_t k;
+            zz[0] = z;
+            zz[1] = sk_vec3(z.x + 1.0f, z.y, z.z); /* far off: where marker 0 goes in run 1 */
+            T.n_valid = 0;
+            for (k = 0; k < SK_MAX_MARKERS; k++) T.marker_obs[k] = -1;
+            add_obs(zz[0]);
+            add_obs(zz[1]);
+            if ((run == 1U) && (i == 50U)) {
+                /* marker 0 labeled elsewhere when the candidate is due */
+                T.marker_obs[0] = 1;
+                T.obs_label[1] = 0;
+            }
+            sk_label_candidates(&T, t_us);
+            T.marker[0].seen_last = 0U; /* as update_markers leaves an unlabeled marker */
+            T.marker[0].unseen_frames++;
+        }
+        if (run == 0U) {
+            /* the point became marker 0 again, on the thorax, its offset where it sits */
+            assert_int_equal(T.n_markers, 1);
+            assert_int_equal(T.obs_label[0], 0);
+            assert_int_equal(T.marker[0].segment, (uint8_t)th);
+            assert_float_equal(T.marker[0].off_m.x, m->seg[th].radius_m, 1e-5f);
+            assert_float_equal(T.marker[0].off_m.z, 0.15f, 1e-5f);
+            assert_int_equal(T.count.ids_kept, 1);
+            assert_int_equal(T.count.new_markers, 1);
+        } else {
+            /* run 1: the holder is labeled elsewhere; run 2: it did not hold the
+             * point in the frame the candidate started: a new id */
+            assert_int_equal(T.n_markers, 2);
+            assert_int_equal(T.marker[1].segment, (uint8_t)th);
+            assert_int_equal(T.marker[0].segment, (uint8_t)ua);
+            assert_int_equal(T.count.ids_kept, 0);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1001,6 +1062,7 @@ int main(void)
         cmocka_unit_test(test_half_pair_swap),
         cmocka_unit_test(test_hold_free),
         cmocka_unit_test(test_candidates),
+        cmocka_unit_test(test_candidate_keeps_holder),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

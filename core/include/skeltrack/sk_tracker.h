@@ -175,6 +175,7 @@ typedef struct {
     uint8_t segment;                    /* the segment it is promoted on */
     uint8_t n_seg;
     uint8_t seg[SK_CAND_SEGS];
+    uint8_t holder;                     /* 1 + the marker that held its point in the frame before it started, 0 none */
     uint16_t frames;
     int64_t first_us;
     sk_vec3_t pos_m;
@@ -203,6 +204,7 @@ typedef struct {
     uint32_t labels_moved;     /* labels moved to a neighbouring marker of their segment after the solve */
     uint32_t labels_exchanged; /* pairs of labels of a segment exchanged back by their distances (before the solve) */
     uint32_t labels_claimed;   /* points taken from another segment's label by their distances (before the solve) */
+    uint32_t ids_kept;         /* new markers under the id of the marker that held their point (sk_label_candidates) */
     uint32_t labels_released;  /* stage-1 labels given up for a returning marker of the segment */
     uint32_t reacquired;       /* lost markers recovered from persistent points */
     uint32_t shifts;           /* frames where the whole cloud jumped and was followed */
