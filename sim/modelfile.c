@@ -589,8 +589,10 @@ static int rest_floor(const sk_model_t *m, float *z_out)
     return 0;
 }
 
-int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t errlen)
+int model_scale_roles(sk_model_t *out, const float factor[7], char *err, size_t errlen)
 {
+    static sk_model_t work; /* out changes only when the whole scaling succeeds */
+    sk_model_t *m = &work;
     float f[SK_MAX_SEGMENTS];
     float z0;
     float z1;
@@ -601,10 +603,11 @@ int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t er
             return -1;
         }
     }
-    if (sk_model_validate(m) != SK_OK || rest_floor(m, &z0) != 0) {
+    if (sk_model_validate(out) != SK_OK || rest_floor(out, &z0) != 0) {
         sim_err(err, errlen, "the model does not validate");
         return -1;
     }
+    *m = *out;
     for (i = 0; i < m->n_segments; i++) {
         f[i] = factor[m->seg[i].role < 7U ? m->seg[i].role : (uint32_t)SK_ROLE_OTHER];
     }
@@ -626,6 +629,7 @@ int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t er
         sim_err(err, errlen, "the scaled model does not validate");
         return -1;
     }
+    *out = *m;
     return 0;
 }
 

@@ -646,6 +646,7 @@ static void candidate_start(sk_candidate_t *c, const sk_model_t *m, const sk_fra
         c->local_mean[k] = sk_mat3_tmulv(f->rmat[s], sk_vec3_sub(z, f->pos_m[s]));
         c->local_spread[k] = 0.0f;
     }
+    c->holder = 0U;
     c->frames = 1U;
     c->first_us = t_us;
     c->pos_m = z;
@@ -811,11 +812,6 @@ static uint8_t last_holder(const sk_tracker_t *t, sk_vec3_t z)
     return id;
 }
 
-/* A candidate that rode its segment long enough becomes a marker: the lost
- * one it stands in for (old, from lost_marker_near, when >= 0), else under
- * the id of the marker that held its point before it started (when that
- * one holds none now: a new marker on the candidate's segment, old id), or a
- * new one (capacity permitting), labeled with observation j of this frame. */
 /* The candidate's holder (last_holder) is still there to take its point:
  * active, and labeled nowhere this frame. */
 static bool holder_free(const sk_tracker_t *t, const sk_candidate_t *c)
@@ -824,6 +820,11 @@ static bool holder_free(const sk_tracker_t *t, const sk_candidate_t *c)
     return (h < t->n_markers) && (t->marker[h].active != 0U) && (t->marker_obs[h] < 0);
 }
 
+/* A candidate that rode its segment long enough becomes a marker: the lost
+ * one it stands in for (old, from lost_marker_near, when >= 0), else under
+ * the id of the marker that held its point before it started (when that
+ * one holds none now: a new marker on the candidate's segment, old id), or a
+ * new one (capacity permitting), labeled with observation j of this frame. */
 static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
 {
     uint32_t id;
@@ -854,6 +855,9 @@ static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
     /* a lost marker keeps its offset: the pose, not the marker, is what
      * drifted while it was away; a new one starts from the candidate's */
     if (old < 0) {
+        /* a new marker (a renewed id too): no runs of the checks behind it */
+        mk->move_run = 0U;
+        mk->xchg_run = 0U;
         mk->seen_frames = 0U;
         sk_kalman_marker_start(mk, c->local_mean[0], t->params.kf_init_var);
         sk_kalman_marker_alts(mk, &t->model, &t->frames, t->obs[j]);
