@@ -128,10 +128,8 @@ static int print_model(const char *what, const sk_model_t *m)
 }
 
 /* "ROLE=F" into factor[role]; 0 ok, -1 bad. */
-static int parse_scale(const char *arg, float factor[7])
+static int parse_scale(const char *arg, float factor[SK_ROLE_OTHER + 1])
 {
-    static const char *const roles[] = {"trunk", "neck", "head", "forelimb",
-                                        "hindlimb", "tail", "other"};
     const char *eq = strchr(arg, '=');
     char *end = NULL;
     double v;
@@ -145,8 +143,8 @@ static int parse_scale(const char *arg, float factor[7])
     if (end == eq + 1 || *end != 0 || !(v > 0.2 && v < 5.0)) {
         return -1;
     }
-    for (r = 0; r < 7; r++) {
-        if (strlen(roles[r]) == n && strncmp(arg, roles[r], n) == 0) {
+    for (r = 0; r <= (int)SK_ROLE_OTHER; r++) {
+        if (strlen(role_name((unsigned)r)) == n && strncmp(arg, role_name((unsigned)r), n) == 0) {
             factor[r] = (float)v;
             return 0;
         }
@@ -159,7 +157,7 @@ int cmd_models(int argc, char **argv)
     static sk_model_t model;
     const char *what = NULL;
     const char *out = NULL;
-    float factor[7] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    float factor[SK_ROLE_OTHER + 1] = {1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
     int n_scale = 0;
     char err[256];
     int i;

@@ -589,7 +589,7 @@ static int rest_floor(const sk_model_t *m, float *z_out)
     return 0;
 }
 
-int model_scale_roles(sk_model_t *out, const float factor[7], char *err, size_t errlen)
+int model_scale_roles(sk_model_t *out, const float factor[SK_ROLE_OTHER + 1], char *err, size_t errlen)
 {
     static sk_model_t work; /* out changes only when the whole scaling succeeds */
     sk_model_t *m = &work;
@@ -597,7 +597,7 @@ int model_scale_roles(sk_model_t *out, const float factor[7], char *err, size_t 
     float z0;
     float z1;
     uint32_t i;
-    for (i = 0; i < 7U; i++) {
+    for (i = 0; i <= (uint32_t)SK_ROLE_OTHER; i++) {
         if (!(factor[i] > 0.2f && factor[i] < 5.0f)) {
             sim_err(err, errlen, "scale factor %u out of range (0.2, 5): %g", (unsigned)i, (double)factor[i]);
             return -1;
@@ -609,7 +609,7 @@ int model_scale_roles(sk_model_t *out, const float factor[7], char *err, size_t 
     }
     *m = *out;
     for (i = 0; i < m->n_segments; i++) {
-        f[i] = factor[m->seg[i].role < 7U ? m->seg[i].role : (uint32_t)SK_ROLE_OTHER];
+        f[i] = factor[m->seg[i].role <= (uint8_t)SK_ROLE_OTHER ? m->seg[i].role : (uint32_t)SK_ROLE_OTHER];
     }
     for (i = 0; i < m->n_segments; i++) {
         m->seg[i].end_m = sk_vec3_scale(m->seg[i].end_m, f[i]);

@@ -22,7 +22,7 @@ int modelfile_write(const char *path, const sk_model_t *m, char *err, size_t err
  * height it had (feet on the floor). Radii, limits and height_m are kept (the
  * reference height the lengths were given at: the starts fit a subject's
  * size). Returns 0, or -1 with the reason in err and the model unchanged. */
-int model_scale_roles(sk_model_t *m, const float factor[7], char *err, size_t errlen);
+int model_scale_roles(sk_model_t *m, const float factor[SK_ROLE_OTHER + 1], char *err, size_t errlen);
 
 /* Built-in name ("sheep", "human") or a path to a model file. 0 / -1. */
 int model_load_any(const char *name_or_path, sk_model_t *out, char *err, size_t errlen);

@@ -829,22 +829,20 @@ static void promote(sk_tracker_t *t, sk_candidate_t *c, uint32_t j, int32_t old)
 {
     uint32_t id;
     sk_marker_t *mk;
-    bool renew = (old < 0) && holder_free(t, c);
     if (old >= 0) {
         id = (uint32_t)old;
         mk = &t->marker[id];
         t->count.reacquired++;
-    } else if (renew) {
-        id = (uint32_t)c->holder - 1U;
-        mk = &t->marker[id];
-        mk->segment = c->segment;
-        t->count.new_markers++;
-        t->count.ids_kept++;
     } else {
-        id = t->n_markers;
+        if (holder_free(t, c)) {
+            id = (uint32_t)c->holder - 1U;
+            t->count.ids_kept++;
+        } else {
+            id = t->n_markers;
+            t->n_markers++;
+        }
         mk = &t->marker[id];
         mk->segment = c->segment;
-        t->n_markers++;
         t->count.new_markers++;
     }
     mk->active = 1U;
