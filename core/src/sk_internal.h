@@ -93,6 +93,12 @@ sk_status_t sk_init_kmeans(sk_tracker_t *t, sk_pose_t *pose);
  * (scaled) and *pose. SK_E_CANNOT_INIT without a database, with too few
  * points, or when no database pose fits within init_max_rms_m. */
 sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose);
+/* The heading choice of its stage 5 (docs/posedb.md section 4, step 5): the
+ * finished candidate turned round (score fit_turn, limb implausibility
+ * dev_turn, rad^2) replaces the finished winner (fit_win, dev_win) when its
+ * score is lower and its limbs are less implausible by PDB_TURN_DEV, or, with
+ * a score below PDB_TURN_FIT times the winner's, less implausible at all. */
+bool sk_posedb_turn_wins(float fit_win, float dev_win, float fit_turn, float dev_turn);
 
 /* sk_init_fit.c: the closest skin point of segment seg to z, in the
  * segment's frame (the ICP target of the model-fitting starts). */

@@ -419,6 +419,7 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_SCALE_STEPS 6U        /* heights tried around the winner's */
 #define PDB_SCALE_SIGMA 0.04f     /* prior on the height: relative sigma around the extent's */
 #define PDB_TURN_DEV 0.25f        /* rad^2 (one limb 30 deg off) less implausible a turned winner must be */
+#define PDB_TURN_FIT 0.8f         /* ... or less implausible at all with a score below this times the winner's */
 #define PDB_OPPOSITE 4U           /* ICP candidates reserved for the opposite heading */
 #define PDB_LOCAL 32U             /* hypotheses refined by the local search */
 #define PDB_TWIN_YAW 0.05f        /* twins (hyp_twin): heading within, rad */
@@ -1647,16 +1648,26 @@ static void cand_swap(sk_posedb_work_t *w, uint32_t n, uint32_t m)
     w->cand_rec[m] = rec;
 }
 
+bool sk_posedb_turn_wins(float fit_win, float dev_win, float fit_turn, float dev_turn)
+{
+    bool lower = (fit_turn < fit_win);
+    /* its limbs clearly less implausible (one limb 30 deg nearer a database pose) */
+    bool clearly = (dev_turn + PDB_TURN_DEV) < dev_win;
+    /* ... or both cues agree, the score by a clear margin */
+    bool agree = (fit_turn < (PDB_TURN_FIT * fit_win)) && (dev_turn < dev_win);
+    return lower && (clearly || agree);
+}
+
 /* Stage 5: ICP fits of the best SK_POSEDB_REFINE (the candidates). The one
  * with the lowest fit score and the best one heading more than 90 deg away
  * from it (front/back: the skin model is front/back symmetric) are both
  * finished (pdb_finish), since a 6-round ICP does not tell them apart where
  * no database pose is near. The one turned round wins only when its finished
- * score is lower and its limbs are clearly less implausible (chain_dev2 by
- * PDB_TURN_DEV): on fit alone the heading is a near tie either way (a ready
- * stance: the right heading by 20 %; two walking trials: the wrong one by
- * 3-10 %), while a body fitted turned round bends its knees, elbows and feet
- * as no database pose does. Candidate 0 is the winner; t->iw.best_* hold it. */
+ * score is lower and its limbs are less implausible (sk_posedb_turn_wins):
+ * on fit alone the heading is a near tie either way (a ready stance: the
+ * right heading by 20 %; two walking trials: the wrong one by 3-10 %), while
+ * a body fitted turned round bends its knees, elbows and feet as no database
+ * pose does. Candidate 0 is the winner; t->iw.best_* hold it. */
 static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
 {
     sk_posedb_work_t *w = &t->pdb;
@@ -1725,7 +1736,7 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
         if ((opp_k < w->n_cand) && (w->cand_fit[opp_k] < best_score)) {
             float dev_best = chain_dev2(t, &w->cand_pose[best_k]);
             float dev_opp = chain_dev2(t, &w->cand_pose[opp_k]);
-            if ((dev_opp + PDB_TURN_DEV) < dev_best) {
+            if (sk_posedb_turn_wins(best_score, dev_best, w->cand_fit[opp_k], dev_opp)) {
                 win = opp_k;
             }
         }

@@ -28,6 +28,7 @@
 
 #include "skeltrack/sk_posedb.h"
 #include "skeltrack/sk_tracker.h"
+#include "../../core/src/sk_internal.h"
 
 static sk_tracker_t T;
 static sk_result_t R;
@@ -669,11 +670,34 @@ static void test_setter(void **state)
     assert_true(sizeof(sk_tracker_t) <= 256U * 1024U);
 }
 
+/* The heading choice between the finished winner and the finished candidate
+ * turned round (docs/posedb.md section 4, step 5), with the figures measured
+ * on real starts (scores m^2, implausibility rad^2). */
+static void test_turn_wins(void **state)
+{
+    (void)state;
+    /* the tennis serve at the model's build: turned round by score 0.79 and
+     * limbs 0.49 less implausible, it wins by the limbs */
+    assert_true(sk_posedb_turn_wins(1.966e-4f, 0.841f, 1.562e-4f, 0.352f));
+    /* the same with the trunk 1 % longer: score 0.65, limbs 0.16 less
+     * implausible: under PDB_TURN_DEV, but both cues agree */
+    assert_true(sk_posedb_turn_wins(1.988e-4f, 0.775f, 1.289e-4f, 0.613f));
+    /* mocap36: score 0.97, limbs 0.003 less implausible, a tie: the winner stays */
+    assert_false(sk_posedb_turn_wins(1.0e-4f, 0.316f, 0.97e-4f, 0.313f));
+    /* score 0.9 only, limbs 0.16 less implausible: the winner stays */
+    assert_false(sk_posedb_turn_wins(1.0e-4f, 0.775f, 0.9e-4f, 0.613f));
+    /* a far lower score, but its limbs more implausible: the winner stays */
+    assert_false(sk_posedb_turn_wins(2.0e-4f, 0.40f, 1.0e-4f, 0.45f));
+    /* far less implausible limbs, but a higher score: the winner stays */
+    assert_false(sk_posedb_turn_wins(1.0e-4f, 0.90f, 1.1e-4f, 0.30f));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_known),
         cmocka_unit_test(test_heading),
+        cmocka_unit_test(test_turn_wins),
         cmocka_unit_test(test_roundtrip),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_random_corruption),
