@@ -1733,6 +1733,7 @@ static sk_status_t pdb_refine(sk_tracker_t *t, const pdb_cloud_t *c)
         w->cand_height[best_k] = t->iw.best_model.height_m;
         w->cand_fit[best_k] = best_score;
         w->cand_rms[best_k] = best_rms;
+        /* the score test of sk_posedb_turn_wins first: chain_dev2 scans the database */
         if ((opp_k < w->n_cand) && (w->cand_fit[opp_k] < best_score)) {
             float dev_best = chain_dev2(t, &w->cand_pose[best_k]);
             float dev_opp = chain_dev2(t, &w->cand_pose[opp_k]);
