@@ -99,6 +99,15 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose);
  * score is lower and its limbs are less implausible by PDB_TURN_DEV, or, with
  * a score below PDB_TURN_FIT times the winner's, less implausible at all. */
 bool sk_posedb_turn_wins(float fit_win, float dev_win, float fit_turn, float dev_turn);
+/* A start for the tracker's limb search (docs/algorithms.md 3.1b) from the
+ * database t->pdb.db: the local rotations of the limb's segments (in_sub,
+ * top segment s) in every record (strided to at most PDB_LIMB_MAX), the rest
+ * of the body as *pose has it, placing the limb's active markers; scored by
+ * each marker's squared distance to the nearest unlabeled point within reach
+ * of s, capped. Writes the best record's rotations into *pose and returns
+ * true when it scores below *pose as it is; false (and *pose untouched)
+ * without a database or when none does. */
+bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, sk_pose_t *pose);
 
 /* sk_init_fit.c: the closest skin point of segment seg to z, in the
  * segment's frame (the ICP target of the model-fitting starts). */

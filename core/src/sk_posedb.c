@@ -420,6 +420,8 @@ sk_status_t sk_posedb_header_write(uint8_t out[SK_POSEDB_HEADER_BYTES], const sk
 #define PDB_SCALE_SIGMA 0.04f     /* prior on the height: relative sigma around the extent's */
 #define PDB_TURN_DEV 0.25f        /* rad^2 (one limb 30 deg off) less implausible a turned winner must be */
 #define PDB_TURN_FIT 0.8f         /* ... or less implausible at all with a score below this times the winner's */
+#define PDB_LIMB_MAX 512U         /* records tried for the tracker's limb-search start (strided) */
+#define PDB_LIMB_CAP_M 0.10f      /* ... a limb marker's distance to a point counts up to this (x length scale) */
 #define PDB_OPPOSITE 4U           /* ICP candidates reserved for the opposite heading */
 #define PDB_LOCAL 32U             /* hypotheses refined by the local search */
 #define PDB_TWIN_YAW 0.05f        /* twins (hyp_twin): heading within, rad */
@@ -2062,4 +2064,120 @@ sk_status_t sk_init_posedb(sk_tracker_t *t, sk_pose_t *pose)
         }
     }
     return st;
+}
+
+/* Squared distance of p to the nearest of pts[0..n), at most cap2. */
+static float nearest2(const sk_vec3_t *pts, uint32_t n, sk_vec3_t p, float cap2)
+{
+    float d = cap2;
+    uint32_t j;
+    for (j = 0U; j < n; j++) {
+        float e = sk_vec3_dist2(pts[j], p);
+        d = (e < d) ? e : d;
+    }
+    return d;
+}
+
+/* The limb search's view of a frame: the limb's active markers and the
+ * unlabeled points within reach of its top joint (pts: the start's point
+ * scratch t->pdb.loc, idle once the tracker has started). */
+typedef struct {
+    sk_vec3_t *pts;
+    uint8_t mk[SK_MAX_MARKERS];
+    uint32_t n_pts;
+    uint32_t n_mk;
+    float cap2;  /* a marker's squared distance counts up to this */
+} limb_view_t;
+
+/* Record i's local rotations for the limb's segments (in_sub, from s down),
+ * the rest of the body as t->frames has it: the sum of the markers' capped
+ * squared distances to their nearest points in *score (stops once at or
+ * above bound). False when a stored rotation does not decode. */
+static bool limb_place(const sk_tracker_t *t, const limb_view_t *v, uint32_t s, const uint8_t *in_sub,
+                       uint32_t i, float bound, float *score)
+{
+    const sk_model_t *m = &t->model;
+    sk_quat_t wq[SK_MAX_SEGMENTS];
+    sk_vec3_t wp[SK_MAX_SEGMENTS];
+    float sum = 0.0f;
+    uint32_t a;
+    uint32_t k;
+    bool ok = true;
+    bool under = true;
+    for (a = s; (a < m->n_segments) && ok; a++) {
+        if (in_sub[a] != 0U) {
+            /* a limb segment's parent has a lower index (validated model) */
+            uint32_t par = (uint32_t)m->seg[a].parent;
+            sk_quat_t pq = (in_sub[par] != 0U) ? wq[par] : t->frames.rot[par];
+            sk_vec3_t pp = (in_sub[par] != 0U) ? wp[par] : t->frames.pos_m[par];
+            sk_quat_t q;
+            ok = (db_quat(&t->pdb.db, i, a, &q) == SK_OK);
+            wp[a] = sk_vec3_add(pp, sk_quat_rotate(pq, m->seg[a].offset_m));
+            ok = ok && (sk_quat_normalize(sk_quat_mul(pq, q), &wq[a]) == SK_OK);
+        }
+    }
+    for (k = 0U; ok && under && (k < v->n_mk); k++) {
+        const sk_marker_t *mm = &t->marker[v->mk[k]];
+        sk_vec3_t p = sk_vec3_add(wp[mm->segment], sk_quat_rotate(wq[mm->segment], mm->off_m));
+        sum += nearest2(v->pts, v->n_pts, p, v->cap2);
+        under = (sum < bound);
+    }
+    *score = sum;
+    return ok;
+}
+
+bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, sk_pose_t *pose)
+{
+    limb_view_t v;
+    const sk_model_t *m = &t->model;
+    const sk_posedb_t *db = &t->pdb.db;
+    uint32_t best_i = 0U;
+    bool found = false;
+    bool usable = (db->data != NULL) && (db->n_poses > 0U) && (db->n_segments == m->n_segments) &&
+                  (s > 0U) && (s < m->n_segments) && (sk_fk(m, pose, &t->frames) == SK_OK);
+    float len = t->params.length_scale;
+    float best = 0.0f;
+    uint32_t a;
+    uint32_t k;
+    v.pts = t->pdb.loc;
+    v.n_pts = 0U;
+    v.n_mk = 0U;
+    v.cap2 = (PDB_LIMB_CAP_M * len) * (PDB_LIMB_CAP_M * len);
+    for (a = 0U; usable && (a < t->n_valid) && (v.n_pts < SK_MAX_OBS); a++) {
+        if ((t->obs_state[a] == SK_OBS_VALID) && (t->obs_label[a] == SK_LABEL_NONE) &&
+            (sk_vec3_dist2(t->obs[a], t->frames.pos_m[s]) < (reach * reach))) {
+            v.pts[v.n_pts] = t->obs[a];
+            v.n_pts++;
+        }
+    }
+    for (k = 0U; usable && (k < t->n_markers); k++) {
+        if ((t->marker[k].active != 0U) && (in_sub[t->marker[k].segment] != 0U)) {
+            v.mk[v.n_mk] = (uint8_t)k;
+            v.n_mk++;
+        }
+    }
+    usable = usable && (v.n_pts > 0U) && (v.n_mk > 0U);
+    /* the pose as it is: the score a record must beat */
+    for (k = 0U; usable && (k < v.n_mk); k++) {
+        const sk_marker_t *mm = &t->marker[v.mk[k]];
+        best += nearest2(v.pts, v.n_pts, sk_frames_point(&t->frames, mm->segment, mm->off_m), v.cap2);
+    }
+    if (usable) {
+        uint32_t stride = 1U + ((db->n_poses - 1U) / PDB_LIMB_MAX);
+        uint32_t i;
+        for (i = 0U; i < db->n_poses; i += stride) {
+            float sc = 0.0f;
+            if (limb_place(t, &v, s, in_sub, i, best, &sc) && (sc < best)) {
+                best = sc;
+                best_i = i;
+                found = true;
+            }
+        }
+    }
+    for (a = s; found && (a < m->n_segments); a++) {
+        if (in_sub[a] != 0U) {
+            (void)db_quat(db, best_i, a, &pose->q[a]);
+        }
+    }
+    return found;
 }

@@ -200,6 +200,7 @@ void sk_tracker_reset(sk_tracker_t *t)
         for (k = 0U; k < SK_MAX_SEGMENTS; k++) {
             t->limb_next_us[k] = 0;
             t->limb_turn[k] = 0U;
+            t->limb_db[k] = 0U;
             t->limb_lost_m[k] = 0.0f;
         }
     }
@@ -971,6 +972,7 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
 {
     sk_pose_t base = t->pose;
     sk_pose_t best = t->pose;
+    bool have_db;
     uint32_t best_made = 0U;
     float best_msr = 0.0f;
     float rest0 = labels_msr(t, in_sub, false);
@@ -993,12 +995,19 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
         ok_msr = SK_LIMB_RMS_MAX_M * SK_LIMB_RMS_MAX_M * k2;
     }
     t->count.limb_searches++;
+    /* the second start: with a pose database, every other search the
+     * limb configuration of its records that puts the limb's markers
+     * nearest to unlabeled points (turns and database starts in turn,
+     * limb_db); else, and without one, the next turned start */
+    t->limb_db[s] = (uint8_t)(1U - t->limb_db[s]);
+    t->pdb.prior = base; /* the start's scratch pose, idle once started */
+    have_db = (t->limb_db[s] != 0U) && sk_posedb_limb_start(t, s, in_sub, limb_reach(t, in_sub), &t->pdb.prior);
     for (i = 0U; i < SK_LIMB_TRIES; i++) {
-        sk_pose_t st = base;
+        sk_pose_t st = (have_db && (i == 1U)) ? t->pdb.prior : base;
         float msr = 0.0f;
         uint32_t made;
         k = 0U;
-        if (i > 0U) {
+        if ((i > 0U) && !(have_db && (i == 1U))) {
             /* 1 .. SK_LIMB_STARTS-1 in turn */
             t->limb_turn[s] = (uint8_t)((t->limb_turn[s] % (SK_LIMB_STARTS - 1U)) + 1U);
             k = t->limb_turn[s];

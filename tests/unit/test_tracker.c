@@ -28,6 +28,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "skeltrack/sk_posedb.h"
 #include "skeltrack/sk_tracker.h"
 
 #define MAXMK 64
@@ -1072,6 +1073,48 @@ static void test_lost_limb_marker_first(void **state)
     assert_int_equal(R.n_markers, sc.n);
 }
 
+/* The left arm (upper arm, forearm and hand) hidden in frames 30-59 and in
+ * view in 60..end-1, posed by arm_pose; db (len bytes) set as the tracker's
+ * pose database when not NULL. Returns the first frame from which every
+ * label is right (0: none), asserting they stay right; *searches: the limb
+ * searches from frame 60 on. */
+static uint32_t hidden_arm_run(void (*arm_pose)(const sk_model_t *, uint32_t, sk_pose_t *), uint32_t end,
+                               const uint8_t *db, size_t len, uint32_t *searches)
+{
+    scene_t sc;
+    sk_params_t p;
+    sk_pose_t pose;
+    uint32_t i, k;
+    uint32_t back = 0;
+    uint64_t hidden;
+    int32_t first = -1;
+    const sk_model_t *m = sk_model_human();
+    int32_t ua = sk_model_find_segment(m, "l_upperarm");
+    scene_make(&sc, m, 3);
+    hidden = left_arm_markers(&sc, &first);
+    for (k = 0; k < sc.n; k++)
+        if ((int32_t)sc.seg[k] == ua) hidden |= (uint64_t)1 << k;
+    default_params(&p);
+    start(&sc, &p);
+    if (db != NULL) assert_int_equal(sk_tracker_set_posedb(&T, db, len), SK_OK);
+    for (i = 1; i < 30; i++) step_clean(&sc, i);
+    for (; i < 60; i++) {
+        arm_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, hidden, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+    }
+    *searches = T.count.limb_searches;
+    for (; i < end; i++) {
+        arm_pose(m, i, &pose);
+        frame_of_pose(&sc, &pose, i, 0, &FB);
+        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
+        if ((back == 0U) && (n_right(&FB, &R) == FB.n)) back = i;
+        if (back != 0U) assert_all_right(&FB, &R, i);
+    }
+    *searches = T.count.limb_searches - *searches;
+    return back;
+}
+
 /* A whole arm swung a quarter turn while hidden: the left upper arm,
  * forearm and hand (9 markers) are hidden for 0.3 s while the shoulder turns
  * -90 deg about the thorax's y axis. From the held pose the limb search
@@ -1093,38 +1136,10 @@ static void swung_arm_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
 
 static void test_lost_limb_turned(void **state)
 {
-    scene_t sc;
-    sk_params_t p;
-    sk_pose_t pose;
-    uint32_t i, k;
-    uint32_t back = 0;
+    uint32_t back;
     uint32_t searches;
-    uint64_t hidden;
-    int32_t first = -1;
-    const sk_model_t *m = sk_model_human();
-    int32_t ua = sk_model_find_segment(m, "l_upperarm");
     (void)state;
-    scene_make(&sc, m, 3);
-    hidden = left_arm_markers(&sc, &first);
-    for (k = 0; k < sc.n; k++)
-        if ((int32_t)sc.seg[k] == ua) hidden |= (uint64_t)1 << k;
-    default_params(&p);
-    start(&sc, &p);
-    for (i = 1; i < 30; i++) step_clean(&sc, i);
-    for (; i < 60; i++) {
-        swung_arm_pose(m, i, &pose);
-        frame_of_pose(&sc, &pose, i, hidden, &FB);
-        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
-    }
-    searches = T.count.limb_searches;
-    for (; i < 120; i++) {
-        swung_arm_pose(m, i, &pose);
-        frame_of_pose(&sc, &pose, i, 0, &FB);
-        assert_int_equal(sk_tracker_step(&T, &FB.fr, &R), SK_OK);
-        if ((back == 0U) && (n_right(&FB, &R) == FB.n)) back = i;
-        if (back != 0U) assert_all_right(&FB, &R, i);
-    }
-    searches = T.count.limb_searches - searches;
+    back = hidden_arm_run(swung_arm_pose, 120U, NULL, 0U, &searches);
     print_message("turned arm: all labels right at frame %u (back at 60), %u searches\n", back, searches);
     assert_true(back >= 60U);
     assert_true(back <= 70U);
@@ -1132,6 +1147,73 @@ static void test_lost_limb_turned(void **state)
      * reaches it (from the held pose alone: 24 searches, all right only
      * from frame 106; checked) */
     assert_true(searches >= 2U);
+    assert_int_equal(T.count.limbs_reacquired, 1);
+    assert_int_equal(T.count.new_markers, 0);
+}
+
+/* A whole arm gone far while hidden, found from the pose database: the left
+ * upper arm, forearm and hand (9 markers) are hidden for 0.3 s while the
+ * shoulder turns 2.8 rad about its x axis and the elbow bends 2 rad. No
+ * quarter turn of the shoulder from the held pose comes near it, so the
+ * limb search alone does not find the arm (not in 0.7 s, asserted; 35
+ * searches). With a pose database set (here: eight records, one of them
+ * with the arm so), the search also starts from
+ * the record whose arm puts the arm's markers nearest to the unlabeled
+ * points (sk_posedb_limb_start, docs/algorithms.md 3.1b). */
+static void far_arm_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    pose_at(m, i, p);
+    if (i >= 30U) {
+        set_rv(p, m, "l_upperarm", sk_vec3(2.8f, 0.0f, 0.0f));
+        set_rv(p, m, "l_forearm", sk_vec3(0.0f, -2.0f, 0.0f));
+    }
+}
+
+#define FAR_DB_N 8U
+static uint8_t FAR_DB[SK_POSEDB_HEADER_BYTES + FAR_DB_N * SK_POSEDB_RECORD_BYTES(SK_MAX_SEGMENTS)];
+
+/* Eight records: the far arm, and seven others (the shoulder turned up to
+ * 1.75 rad about x and 1.4 about z, the elbow straight or bent); with the far
+ * arm's record left out, the arm is not found (checked). */
+static size_t far_arm_db(const sk_model_t *m)
+{
+    size_t rb = SK_POSEDB_RECORD_BYTES(m->n_segments);
+    uint32_t i;
+    for (i = 0; i < FAR_DB_N; i++) {
+        sk_pose_t p;
+        sk_pose_rest(m, &p);
+        if (i == 5U) {
+            far_arm_pose(m, 40U, &p);
+        } else {
+            set_rv(&p, m, "l_upperarm", sk_vec3(0.25f * (float)i, 0.0f, -0.2f * (float)i));
+            set_rv(&p, m, "l_forearm", sk_vec3(0.0f, -0.5f * (float)(i % 2U), 0.0f));
+        }
+        assert_int_equal(sk_posedb_record_write(&FAR_DB[SK_POSEDB_HEADER_BYTES + i * rb], rb, m, &p), SK_OK);
+    }
+    assert_int_equal(sk_posedb_header_write(FAR_DB, m, FAR_DB_N, 0.05f,
+                                            sk_posedb_crc32(0U, &FAR_DB[SK_POSEDB_HEADER_BYTES], FAR_DB_N * rb)),
+                     SK_OK);
+    return SK_POSEDB_HEADER_BYTES + FAR_DB_N * rb;
+}
+
+static void test_lost_limb_from_db(void **state)
+{
+    uint32_t back;
+    uint32_t searches;
+    const sk_model_t *m = sk_model_human();
+    (void)state;
+    /* the premise: without a database the arm is not found in 0.7 s (other
+     * arms tried: shoulder 2.3 rad about x and 0.6 about y, elbow 1.6 rad,
+     * is found from the held pose on the first frame back) */
+    back = hidden_arm_run(far_arm_pose, 130U, NULL, 0U, &searches);
+    print_message("far arm, no database: all labels right at frame %u (0: never), %u searches\n", back, searches);
+    assert_int_equal(back, 0);
+    assert_int_equal(T.count.limbs_reacquired, 0);
+    back = hidden_arm_run(far_arm_pose, 130U, FAR_DB, far_arm_db(m), &searches);
+    print_message("far arm, with the database: all labels right at frame %u (back at 60), %u searches\n", back,
+                  searches);
+    assert_true(back >= 60U);
+    assert_true(back <= 62U);
     assert_int_equal(T.count.limbs_reacquired, 1);
     assert_int_equal(T.count.new_markers, 0);
 }
@@ -1332,6 +1414,7 @@ int main(void)
         cmocka_unit_test(test_lost_limb_one_label),
         cmocka_unit_test(test_lost_limb_marker_first),
         cmocka_unit_test(test_lost_limb_turned),
+        cmocka_unit_test(test_lost_limb_from_db),
         cmocka_unit_test(test_length_scale),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_size_refinement),

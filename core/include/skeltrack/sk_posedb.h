@@ -108,7 +108,8 @@ typedef struct {
     sk_posedb_stats_t stats;
     uint32_t n_pts;
     sk_vec3_t pts[SK_MAX_OBS];   /* valid points, extremities first, minus the cloud centroid */
-    sk_vec3_t loc[SK_MAX_OBS];   /* the same in the frame of the pose being scored */
+    sk_vec3_t loc[SK_MAX_OBS];   /* the same in the frame of the pose being scored; once started,
+                                    the limb search's points (sk_posedb_limb_start) */
     sk_vec3_t sa[SK_MAX_SEGMENTS];   /* bone base of the unit-scale pose (root at the origin) */
     sk_vec3_t sab[SK_MAX_SEGMENTS];  /* bone vector */
     float sinv[SK_MAX_SEGMENTS];     /* 1 / |bone|^2 (0 for a point bone) */
@@ -119,7 +120,8 @@ typedef struct {
     int8_t chain[SK_MAX_SEGMENTS];   /* limb chain of each segment, -1 for the trunk */
     float fixed[SK_MAX_OBS];         /* best log-likelihood of a point off the chain being replaced */
     uint16_t near[SK_MAX_OBS];       /* points within reach of that chain */
-    sk_pose_t prior;                 /* the database pose an ICP fit starts from and is held to */
+    sk_pose_t prior;                 /* the database pose an ICP fit starts from and is held to;
+                                        once started, the limb search's database start */
     sk_pose_t best_prior;            /* the same for the single-frame winner */
     /* candidates: the ICP-fitted best hypotheses of the first frame (0: the winner) */
     uint32_t n_cand;

@@ -281,6 +281,7 @@ typedef struct {
     sk_vec3_t size_u[SK_MAX_SEGMENTS]; /* each segment's origin less the root's at the start, in its frame */
     int64_t limb_next_us[SK_MAX_SEGMENTS]; /* a limb searched for in vain is not searched again before this time */
     uint8_t limb_turn[SK_MAX_SEGMENTS];    /* the turned start a limb's next search tries (1 .. SK_LIMB_STARTS-1) */
+    uint8_t limb_db[SK_MAX_SEGMENTS];      /* 1: a limb's last search tried the pose-database start (they alternate with the turns) */
     float limb_lost_m[SK_MAX_SEGMENTS];    /* > 0: the limb from this segment down was lost at this frame's limb check; its reach from the segment's joint */
     sk_counters_t count;
     /* per-frame work */
