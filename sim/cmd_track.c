@@ -24,6 +24,8 @@ static void usage(FILE *f)
             "--init posedb reads --posedb DB (default: posedb/<model>.skdb next to this program, else\n"
             "build/posedb/<model>.skdb; `make posedb` builds them; docs/posedb.md); --window N tracks\n"
             "its candidates over N frames and keeps the lowest lambda (paper IV-A; default 1).\n"
+            "The database also gives a lost limb's search its starts (docs/algorithms.md 3.1b); with\n"
+            "another --init, --posedb DB gives it that database (none by default).\n"
             "The standing start also fits the model held to its template (feet flat, wrists straight,\n"
             "heading of the free fit) and keeps that fit when it explains the points within 4 mm RMS\n"
             "of the free fit; --no-init-hold keeps the free fit alone (docs/algorithms.md 8.1;\n"

@@ -468,7 +468,9 @@ int track_run(const sk_model_t *model, const track_opts_t *o, track_summary_t *s
         snprintf(err, errlen, "the model does not validate");
         goto done;
     }
-    if (prm.init_method == SK_INIT_POSEDB) {
+    /* the pose-database start reads one (its default when none is given); any
+     * other start takes one given, for the limb search (docs/algorithms.md 3.1b) */
+    if ((prm.init_method == SK_INIT_POSEDB) || o->posedb) {
         char dflt[1024];
         const char *path = o->posedb;
         sk_status_t pst;

@@ -148,6 +148,14 @@ static void test_info_refuses(void **state)
     assert_int_equal(run(args), 1);
     assert_int_equal(td_count_lines(err_buf), 1);
     assert_non_null(strstr(err_buf, "none.skdb"));
+    /* given with another start (for the limb search), it is read and checked too */
+    snprintf(args, sizeof args, "track --model human --init tpose --posedb '%s' --in '%s' --quiet", bad, rec_path);
+    assert_int_equal(run(args), 1);
+    assert_int_equal(td_count_lines(err_buf), 1);
+    assert_non_null(strstr(err_buf, "not a valid pose database"));
+    snprintf(args, sizeof args, "track --model sheep --init tpose --posedb '%s' --in '%s' --quiet", db_path, rec_path);
+    assert_int_equal(run(args), 1);
+    assert_non_null(strstr(err_buf, "another model"));
     /* usage errors */
     assert_int_equal(run("posedb build --model human --out x.skdb"), 2);
     assert_int_equal(td_count_lines(err_buf), 1);
@@ -173,6 +181,11 @@ static void test_track_posedb(void **state)
         td_read_all(rep, out_buf, sizeof out_buf);
         assert_non_null(strstr(out_buf, "\"method\": \"posedb\""));
     }
+    /* the standing start with a database for the limb search */
+    snprintf(args, sizeof args, "track --model human --init tpose --posedb '%s' --in '%s' --truth '%s'", db_path,
+             rec_path, truth_path);
+    assert_int_equal(run(args), 0);
+    assert_true(field("labeling_accuracy") >= 0.97);
 }
 
 /* Any model: poses within the joint limits and a generic quadruped gait
