@@ -104,10 +104,11 @@ bool sk_posedb_turn_wins(float fit_win, float dev_win, float fit_turn, float dev
  * top segment s) in every record (strided to at most PDB_LIMB_MAX), the rest
  * of the body as *pose has it, placing the limb's active markers; scored by
  * each marker's squared distance to the nearest unlabeled point within reach
- * of s, capped. Writes the best record's rotations into *pose and returns
- * true when it scores below *pose as it is; false (and *pose untouched)
- * without a database or when none does. */
-bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, sk_pose_t *pose);
+ * of s, capped. Returns true, with *out = *pose but for the best record's
+ * rotations of the limb, when that scores below *pose as it is; false (*out
+ * untouched) without a database or when none does. */
+bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, const sk_pose_t *pose,
+                          sk_pose_t *out);
 
 /* sk_init_fit.c: the closest skin point of segment seg to z, in the
  * segment's frame (the ICP target of the model-fitting starts). */

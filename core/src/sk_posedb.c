@@ -2126,7 +2126,8 @@ static bool limb_place(const sk_tracker_t *t, const limb_view_t *v, uint32_t s, 
     return ok;
 }
 
-bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, sk_pose_t *pose)
+bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, float reach, const sk_pose_t *pose,
+                          sk_pose_t *out)
 {
     limb_view_t v;
     const sk_model_t *m = &t->model;
@@ -2174,9 +2175,12 @@ bool sk_posedb_limb_start(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, fl
             }
         }
     }
+    if (found) {
+        *out = *pose;
+    }
     for (a = s; found && (a < m->n_segments); a++) {
         if (in_sub[a] != 0U) {
-            (void)db_quat(db, best_i, a, &pose->q[a]);
+            (void)db_quat(db, best_i, a, &out->q[a]);
         }
     }
     return found;

@@ -1000,8 +1000,9 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
      * nearest to unlabeled points (turns and database starts in turn,
      * limb_db); else, and without one, the next turned start */
     t->limb_db[s] = (uint8_t)(1U - t->limb_db[s]);
-    t->pdb.prior = base; /* the start's scratch pose, idle once started */
-    have_db = (t->limb_db[s] != 0U) && sk_posedb_limb_start(t, s, in_sub, limb_reach(t, in_sub), &t->pdb.prior);
+    /* its reach was set by limb_reacquire; the start goes into the start's
+     * scratch pose, idle once started */
+    have_db = (t->limb_db[s] != 0U) && sk_posedb_limb_start(t, s, in_sub, t->limb_lost_m[s], &base, &t->pdb.prior);
     for (i = 0U; i < SK_LIMB_TRIES; i++) {
         sk_pose_t st = (have_db && (i == 1U)) ? t->pdb.prior : base;
         float msr = 0.0f;
