@@ -21,6 +21,10 @@
 #define SK_MOVE_RATIO 0.25f
 /* ... in this many frames in a row */
 #define SK_MOVE_FRAMES 3U
+/* the return check: a label this far (m) from its marker's prediction is
+ * also judged relative to its segment's other labels (the predicted pose's
+ * translation error cancels) */
+#define SK_RETURN_REL_M 0.025f
 /* two lost markers equally near a returning point: the one whose distances to
  * the markers seen on its segment match within this RMS takes it */
 #define LOST_DIST_TOL_M 0.015f
@@ -949,12 +953,39 @@ void sk_label_candidates(sk_tracker_t *t, int64_t t_us)
     }
 }
 
+/* How point z misses marker m's prediction relative to the other labels of
+ * m's segment (marker skip left out): the mean over them of |(z - z_c) -
+ * (p_m - p_c)|^2, predictions from the frames fp. The predicted pose's
+ * translation error cancels. -1 when the segment holds no other label. */
+static float relative_miss(const sk_tracker_t *t, const sk_frames_t *fp, uint32_t m, uint32_t skip, sk_vec3_t z)
+{
+    const sk_marker_t *mm = &t->marker[m];
+    sk_vec3_t pm = sk_frames_point(fp, mm->segment, mm->off_m);
+    float sum = 0.0f;
+    uint32_t n = 0U;
+    uint32_t c;
+    for (c = 0U; c < t->n_markers; c++) {
+        const sk_marker_t *mc = &t->marker[c];
+        int16_t oc = t->marker_obs[c];
+        if ((c != m) && (c != skip) && (mc->segment == mm->segment) && (oc >= 0) && ((uint32_t)oc < t->n_valid)) {
+            sk_vec3_t u = sk_vec3_sub(z, t->obs[oc]);
+            sk_vec3_t r = sk_vec3_sub(pm, sk_frames_point(fp, mc->segment, mc->off_m));
+            sum += sk_vec3_dist2(u, r);
+            n++;
+        }
+    }
+    return (n > 0U) ? (sum / (float)n) : -1.0f;
+}
+
 /* The return check [skeltrack], after stage 1 and the swap check, before the
  * solve. A marker seen in the last frame whose stage-1 point lies clearly
  * nearer to where a returning marker of its own segment (active, unlabeled,
  * not seen in the last frame) is predicted than to its own prediction gives
  * the label up; stage 2 then gives the point to whichever of the two the
- * solved skeleton puts nearer. Predictions from the predicted pose C^_t.
+ * solved skeleton puts nearer. Predictions from the predicted pose C^_t;
+ * when its own misses by more than SK_RETURN_REL_M, also relative to the
+ * segment's other labels (relative_miss: a fast limb's predicted pose is
+ * off by a translation that hides which of the two the point is).
  * Why: when one marker of a segment is hidden in the frame its neighbour
  * reappears, stage 1 (rows: markers seen in the last frame) offers the
  * neighbour's point to the hidden one's velocity prediction alone; with two
@@ -964,7 +995,9 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
 {
     uint32_t a;
     uint32_t released = 0U;
-    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * sk_length_scale2(t);
+    float k2 = sk_length_scale2(t);
+    float min2 = SK_MOVE_MIN_M * SK_MOVE_MIN_M * k2;
+    float rel2 = SK_RETURN_REL_M * SK_RETURN_REL_M * k2;
     /* scratch: the solver sets its trial frames anew in every trial */
     sk_frames_t *fp = &t->sw.tframes;
     (void)sk_fk(&t->model, &t->pose_pred, fp);
@@ -974,6 +1007,7 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
         if ((oa >= 0) && ((uint32_t)oa < t->n_valid)) {
             sk_vec3_t z = t->obs[oa];
             float own = sk_vec3_dist2(sk_frames_point(fp, ma->segment, ma->off_m), z);
+            float own_rel = (own > rel2) ? relative_miss(t, fp, a, a, z) : -1.0f;
             bool release = false;
             bool far = (own > min2);
             uint32_t b;
@@ -981,7 +1015,8 @@ uint32_t sk_label_return_check(sk_tracker_t *t)
                 const sk_marker_t *mb = &t->marker[b];
                 if ((b != a) && (mb->active != 0U) && (mb->segment == ma->segment) && (t->marker_obs[b] < 0) &&
                     (mb->seen_last == 0U)) {
-                    release = (sk_vec3_dist2(sk_frames_point(fp, mb->segment, mb->off_m), z) < (SK_MOVE_RATIO * own));
+                    release = (sk_vec3_dist2(sk_frames_point(fp, mb->segment, mb->off_m), z) < (SK_MOVE_RATIO * own)) ||
+                              ((own_rel >= 0.0f) && (relative_miss(t, fp, b, a, z) < (SK_MOVE_RATIO * own_rel)));
                 }
             }
             if (release) {
@@ -1120,12 +1155,17 @@ static int32_t claim_from(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t 
         int16_t a = t->obs_label[o];
         if ((t->obs_state[o] == SK_OBS_VALID) && (a >= 0) && (t->marker[a].segment != seg) &&
             (t->marker[a].seen_frames < t->marker[seg_m[j]].seen_frames)) {
-            /* every term within n_seg times the limit: no sum can pass beyond it */
-            float fit = claim_fit(t, seg_m, n_seg, dr, j, t->obs[o], (float)n_seg * lim2[1], &n);
-            if ((fit >= 0.0f) && (fit < ((float)n * lim2[1])) && ((best < 0) || (fit < best_fit))) {
+            /* every term within n_seg times the looser limit: no sum can
+             * pass beyond it */
+            float fit = claim_fit(t, seg_m, n_seg, dr, j, t->obs[o], (float)n_seg * lim2[0], &n);
+            if ((fit >= 0.0f) && (fit < ((float)n * lim2[0])) && ((best < 0) || (fit < best_fit))) {
                 uint32_t n_a = 0U;
                 float own = offset_distance_mismatch(t, (uint32_t)a, t->obs[o], true, &n_a);
-                if ((n_a == 0U) || ((own > lim2[0]) && ((fit / (float)n) < (SK_XCHG_RATIO * own)))) {
+                /* a alone on its segment, nothing measures its label: the
+                 * fit within SK_XCHG_OFF_M; else within SK_XCHG_FIT_M and
+                 * clearly better than a's own */
+                if ((n_a == 0U) ||
+                    ((fit < ((float)n * lim2[1])) && (own > lim2[0]) && ((fit / (float)n) < (SK_XCHG_RATIO * own)))) {
                     best = (int32_t)a;
                     best_fit = fit;
                 }

@@ -692,9 +692,25 @@ static void test_claim_check(void **state)
     /* ... but not when it fits them (D's 4 mm, under SK_XCHG_OFF_M) */
     claim_setup(s, s2, true, 0.104f);
     claim_none();
-    /* the point 4 mm off C's distances (over SK_XCHG_FIT_M): nothing */
+    /* the point 4 mm off C's distances (56.0 and 68.8 mm from A and B: 26.8
+     * mm^2, 3.7 mm RMS, over SK_XCHG_FIT_M); D alone on its segment, its
+     * label measured by nothing: the fit is asked within SK_XCHG_OFF_M,
+     * claimed in the fourth frame */
     claim_setup(s, s2, false, 0.0f);
-    T.obs[2].x += 0.004f; /* 56.0 and 68.8 mm from A and B: 26.9 mm^2 over 2 x 9 */
+    T.obs[2].x += 0.004f;
+    for (k = 0; k < 3U; k++) {
+        assert_int_equal(sk_label_exchange_check(&T), 0);
+    }
+    assert_int_equal(sk_label_exchange_check(&T), 1);
+    assert_int_equal(T.marker_obs[2], 2);
+    /* 6 mm off (60.1 mm^2, 5.5 mm RMS, over SK_XCHG_OFF_M): nothing */
+    claim_setup(s, s2, false, 0.0f);
+    T.obs[2].x += 0.006f;
+    claim_none();
+    /* 4 mm off with E labeled beside D (D's distance to it 20 mm off):
+     * within SK_XCHG_FIT_M only, nothing */
+    claim_setup(s, s2, true, 0.12f);
+    T.obs[2].x += 0.004f;
     claim_none();
     /* one label left on the hand: nothing */
     claim_setup(s, s2, false, 0.0f);
@@ -848,6 +864,72 @@ static void test_return_check(void **state)
     T.marker[0].off_m = sk_vec3(0.035f, 0.0f, -0.08f);
     T.marker[1].off_m = sk_vec3(0.035f, 0.0f, -0.13f);
     T.obs[0] = sk_frames_point(&T.frames, (uint32_t)s, sk_vec3(0.035f, 0.0f, -0.11f));
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+}
+
+/* The return check's relative form: the left hand's marker 0 labeled,
+ * marker 1 returning (its offset `gap` m from 0's along the hand), marker 2
+ * labeled as an anchor; the hand's points lie `shift_m` m off the predicted
+ * pose (the rest pose), across the 0-1 direction (a fast limb's prediction
+ * overshoots them alike). Marker 0's label sits on marker 1's point, or on
+ * its own with `own_point`. */
+static void return_rel_setup(int32_t s, float gap, float shift_m, bool own_point)
+{
+    sk_vec3_t off_a = sk_vec3(0.035f, 0.0f, -0.10f);
+    sk_vec3_t off_b = sk_vec3(0.035f, 0.0f, -0.10f - gap);
+    sk_vec3_t off_c = sk_vec3(0.0f, 0.03f, -0.11f);
+    sk_vec3_t u;
+    sk_vec3_t d;
+    fresh();
+    T.pose_pred = T.pose;
+    u = sk_vec3_sub(sk_frames_point(&T.frames, (uint32_t)s, off_a), sk_frames_point(&T.frames, (uint32_t)s, off_b));
+    assert_int_equal(sk_vec3_normalize(sk_vec3_cross(u, sk_vec3(0.0f, 1.0f, 0.0f)), &d), SK_OK);
+    d = sk_vec3_scale(d, shift_m);
+    add_marker(zero(), zero(), 1U); /* 0: labeled */
+    add_marker(zero(), zero(), 0U); /* 1: returning */
+    add_marker(zero(), zero(), 1U); /* 2: the anchor */
+    T.marker[0].off_m = off_a;
+    T.marker[1].off_m = off_b;
+    T.marker[2].off_m = off_c;
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[1].segment = (uint8_t)s;
+    T.marker[2].segment = (uint8_t)s;
+    add_obs(sk_vec3_add(sk_frames_point(&T.frames, (uint32_t)s, own_point ? off_a : off_b), d));
+    add_obs(sk_vec3_add(sk_frames_point(&T.frames, (uint32_t)s, off_c), d));
+    T.obs_label[0] = 0;
+    T.marker_obs[0] = 0;
+    T.obs_label[1] = 2;
+    T.marker_obs[2] = 1;
+}
+
+static void test_return_check_relative(void **state)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    (void)state;
+    assert_true(s >= 0);
+    /* 50 mm across a 30 mm gap: marker 0's prediction misses the point by
+     * 58 mm, marker 1's by 50 mm (not clearly nearer); relative to the
+     * anchor, marker 1's misses by nothing: released */
+    return_rel_setup(s, 0.03f, 0.05f, false);
+    assert_int_equal(sk_label_return_check(&T), 1);
+    assert_int_equal(T.marker_obs[0], -1);
+    assert_int_equal(T.marker_obs[2], 1);
+    /* the same without the anchor's label: only the absolute form, kept */
+    return_rel_setup(s, 0.03f, 0.05f, false);
+    T.marker_obs[2] = -1;
+    T.obs_label[1] = SK_LABEL_NONE;
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* marker 0's label on its own point, 50 mm off its prediction: kept */
+    return_rel_setup(s, 0.03f, 0.05f, true);
+    assert_int_equal(sk_label_return_check(&T), 0);
+    assert_int_equal(T.marker_obs[0], 0);
+    /* a 20 mm gap, 12 mm across: marker 0's prediction misses by 23 mm,
+     * under SK_RETURN_REL_M, so the relative form does not apply; the
+     * absolute one finds marker 1's 12 mm not clearly nearer: kept */
+    return_rel_setup(s, 0.02f, 0.012f, false);
     assert_int_equal(sk_label_return_check(&T), 0);
     assert_int_equal(T.marker_obs[0], 0);
 }
@@ -1057,6 +1139,7 @@ int main(void)
         cmocka_unit_test(test_stage_skeleton),
         cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_return_check),
+        cmocka_unit_test(test_return_check_relative),
         cmocka_unit_test(test_exchange_check),
         cmocka_unit_test(test_claim_check),
         cmocka_unit_test(test_half_pair_swap),
