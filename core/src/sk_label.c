@@ -677,6 +677,23 @@ static int32_t candidate_rides(const sk_candidate_t *c, const sk_model_t *m, con
     return best;
 }
 
+/* The first marker from index k on, other than m and skip, that is active
+ * and labeled in this frame on marker m's segment (its partners);
+ * t->n_markers when there is none. */
+static uint32_t next_partner(const sk_tracker_t *t, uint32_t m, uint32_t skip, uint32_t k)
+{
+    uint32_t c = k;
+    bool found = false;
+    while ((c < t->n_markers) && !found) {
+        const sk_marker_t *pc = &t->marker[c];
+        int16_t o = t->marker_obs[c];
+        found = (c != m) && (c != skip) && (pc->active != 0U) && (pc->segment == t->marker[m].segment) && (o >= 0) &&
+                ((uint32_t)o < t->n_valid);
+        c += found ? 0U : 1U;
+    }
+    return c;
+}
+
 /* Mean squared mismatch between the distances of z to the markers labeled in
  * this frame on marker m's segment and the distances of m's offset to theirs
  * (the slow offsets R^ when slow, else the fast R; pose-free: distances
@@ -688,16 +705,12 @@ static float offset_distance_mismatch(const sk_tracker_t *t, uint32_t m, sk_vec3
     float sum = 0.0f;
     uint32_t n = 0U;
     uint32_t k;
-    for (k = 0U; k < t->n_markers; k++) {
+    for (k = next_partner(t, m, m, 0U); k < t->n_markers; k = next_partner(t, m, m, k + 1U)) {
         const sk_marker_t *pk = &t->marker[k];
-        int16_t o = t->marker_obs[k];
-        if ((k != m) && (pk->active != 0U) && (pk->segment == mk->segment) && (o >= 0) &&
-            ((uint32_t)o < t->n_valid)) {
-            float e = sk_vec3_dist(z, t->obs[o]) -
-                      (slow ? sk_vec3_dist(mk->off_slow_m, pk->off_slow_m) : sk_vec3_dist(mk->off_m, pk->off_m));
-            sum += e * e;
-            n++;
-        }
+        float e = sk_vec3_dist(z, t->obs[t->marker_obs[k]]) -
+                  (slow ? sk_vec3_dist(mk->off_slow_m, pk->off_slow_m) : sk_vec3_dist(mk->off_m, pk->off_m));
+        sum += e * e;
+        n++;
     }
     *n_out = n;
     return (n > 0U) ? (sum / (float)n) : 0.0f;
@@ -964,15 +977,11 @@ static float relative_miss(const sk_tracker_t *t, const sk_frames_t *fp, uint32_
     float sum = 0.0f;
     uint32_t n = 0U;
     uint32_t c;
-    for (c = 0U; c < t->n_markers; c++) {
-        const sk_marker_t *mc = &t->marker[c];
-        int16_t oc = t->marker_obs[c];
-        if ((c != m) && (c != skip) && (mc->segment == mm->segment) && (oc >= 0) && ((uint32_t)oc < t->n_valid)) {
-            sk_vec3_t u = sk_vec3_sub(z, t->obs[oc]);
-            sk_vec3_t r = sk_vec3_sub(pm, sk_frames_point(fp, mc->segment, mc->off_m));
-            sum += sk_vec3_dist2(u, r);
-            n++;
-        }
+    for (c = next_partner(t, m, skip, 0U); c < t->n_markers; c = next_partner(t, m, skip, c + 1U)) {
+        sk_vec3_t u = sk_vec3_sub(z, t->obs[t->marker_obs[c]]);
+        sk_vec3_t r = sk_vec3_sub(pm, sk_frames_point(fp, mm->segment, t->marker[c].off_m));
+        sum += sk_vec3_dist2(u, r);
+        n++;
     }
     return (n > 0U) ? (sum / (float)n) : -1.0f;
 }
