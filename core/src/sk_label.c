@@ -1148,8 +1148,9 @@ static float claim_fit(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_s
  * marker j of a segment with at least two labels: the marker of another
  * segment whose labeled point fits j's offsets' distances to them within
  * SK_XCHG_FIT_M RMS, when that marker's own distances to its segment's
- * labels miss by more than SK_XCHG_OFF_M RMS and four times that fit (or it
- * has no other label to be measured against), and no unlabeled point fits
+ * labels miss by more than SK_XCHG_OFF_M RMS and four times that fit; or
+ * within SK_XCHG_OFF_M RMS when that marker has no other label on its
+ * segment to be measured against; and no unlabeled point fits
  * j's within SK_XCHG_POINT_OFF_M RMS (j's own point may be in view). -1
  * when there is none. */
 static int32_t claim_from(const sk_tracker_t *t, const uint8_t *seg_m, uint32_t n_seg, const float *dr, uint32_t j,
