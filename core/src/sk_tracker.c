@@ -1004,11 +1004,12 @@ static bool limb_search(sk_tracker_t *t, uint32_t s, const uint8_t *in_sub, uint
      * scratch pose, idle once started */
     have_db = (t->limb_db[s] != 0U) && sk_posedb_limb_start(t, s, in_sub, t->limb_lost_m[s], &base, &t->pdb.prior);
     for (i = 0U; i < SK_LIMB_TRIES; i++) {
-        sk_pose_t st = (have_db && (i == 1U)) ? t->pdb.prior : base;
+        bool from_db = have_db && (i == 1U);
+        sk_pose_t st = from_db ? t->pdb.prior : base;
         float msr = 0.0f;
         uint32_t made;
         k = 0U;
-        if ((i > 0U) && !(have_db && (i == 1U))) {
+        if ((i > 0U) && !from_db) {
             /* 1 .. SK_LIMB_STARTS-1 in turn */
             t->limb_turn[s] = (uint8_t)((t->limb_turn[s] % (SK_LIMB_STARTS - 1U)) + 1U);
             k = t->limb_turn[s];

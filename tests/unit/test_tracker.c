@@ -861,15 +861,22 @@ static uint64_t left_arm_markers(const scene_t *sc, int32_t *first_fa)
  * was, so its markers come back far outside the skeleton stage's gates. The
  * limb re-acquisition finds it among the unlabeled points on the first
  * frame back: every label is right from then on, no new marker is made. */
-static void lost_limb_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+/* pose_at, with segment `name` turned by `ang` rad about y from frame 30 on:
+ * in its own frame (after its rotation) or, with `outer`, in its parent's. */
+static void turned_from_30(const sk_model_t *m, uint32_t i, sk_pose_t *p, const char *name, float ang, bool outer)
 {
     pose_at(m, i, p);
     if (i >= 30U) {
-        int32_t fa = sk_model_find_segment(m, "l_forearm");
-        sk_quat_t bend = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), -0.9f);
-        assert_true(fa >= 0);
-        p->q[fa] = sk_quat_mul(p->q[fa], bend);
+        int32_t s = sk_model_find_segment(m, name);
+        sk_quat_t turn = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), ang);
+        assert_true(s >= 0);
+        p->q[s] = outer ? sk_quat_mul(turn, p->q[s]) : sk_quat_mul(p->q[s], turn);
     }
+}
+
+static void lost_limb_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
+{
+    turned_from_30(m, i, p, "l_forearm", -0.9f, false);
 }
 
 /* How far the tracker holds the hidden markers from their points at frame i. */
@@ -1125,13 +1132,7 @@ static uint32_t hidden_arm_run(void (*arm_pose)(const sk_model_t *, uint32_t, sk
  * its return, and every label is right from then on. */
 static void swung_arm_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
 {
-    pose_at(m, i, p);
-    if (i >= 30U) {
-        int32_t ua = sk_model_find_segment(m, "l_upperarm");
-        sk_quat_t turn = sk_quat_from_axis_angle(sk_vec3(0.0f, 1.0f, 0.0f), -1.5707963f);
-        assert_true(ua >= 0);
-        p->q[ua] = sk_quat_mul(turn, p->q[ua]);
-    }
+    turned_from_30(m, i, p, "l_upperarm", -1.5707963f, true);
 }
 
 static void test_lost_limb_turned(void **state)
