@@ -61,6 +61,13 @@
 #define SK_SEG_SHIFT_TOL_M 0.015f
 #define SK_SEG_SHIFT_MAX_ROWS 8U
 #define SK_SEG_SHIFT_MAX_PTS 24U
+/* Stage 2 on a segment that holds no label (docs/algorithms.md 3.3): a
+ * marker there is offered only when its nearest unlabeled point is clearly
+ * the nearest (squared distance below SK_STAGE2_CLEAR times the second
+ * nearest's) and no other unlabeled marker is predicted about as near to
+ * that point (squared distance below 1 / SK_STAGE2_CLEAR times its). */
+#define SK_STAGE2_CLEAR 0.35f
+
 /* A candidate rides a segment while its offset there spreads less than
  * CAND_RIDE_M (RMS); after 20 frames beyond CAND_DROP_M on every segment it
  * follows, it starts over. Segments it follows besides the one it rides by
@@ -469,13 +476,49 @@ uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
     return assign_gated(t, t->iw.pred, t->iw.gate, n_rows, 1.0f);
 }
 
+/* Row i (prediction pred[i]) tells its point apart (SK_STAGE2_CLEAR) among
+ * the unlabeled points within its gate, and from the other rows. */
+static bool stage2_clear(const sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows, uint32_t i)
+{
+    float d1 = gate[i] * gate[i];
+    float d2 = d1;
+    int32_t j1 = -1;
+    uint32_t j;
+    uint32_t q;
+    bool clear;
+    for (j = 0U; j < t->n_valid; j++) {
+        if ((t->obs_state[j] == SK_OBS_VALID) && (t->obs_label[j] == SK_LABEL_NONE)) {
+            float d = sk_vec3_dist2(pred[i], t->obs[j]);
+            if (d < d1) {
+                d2 = d1;
+                d1 = d;
+                j1 = (int32_t)j;
+            } else if (d < d2) {
+                d2 = d;
+            } else {
+                /* further */
+            }
+        }
+    }
+    clear = (j1 >= 0) && (d1 < (SK_STAGE2_CLEAR * d2));
+    for (q = 0U; clear && (q < n_rows); q++) {
+        if (q != i) {
+            clear = ((SK_STAGE2_CLEAR * sk_vec3_dist2(pred[q], t->obs[j1])) >= d1);
+        }
+    }
+    return clear;
+}
+
 uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
 {
     uint32_t n_rows = 0U;
+    uint32_t n_keep = 0U;
     uint32_t m;
+    uint32_t i;
     sk_vec3_t *pred = t->iw.pred;
     float *gate = t->iw.gate;
     uint8_t seen_seg[SK_MAX_SEGMENTS];
+    uint8_t keep[SK_MAX_MARKERS];
     for (m = 0U; m < SK_MAX_SEGMENTS; m++) {
         seen_seg[m] = 0U;
     }
@@ -496,7 +539,22 @@ uint32_t sk_label_stage_skeleton(sk_tracker_t *t)
             n_rows++;
         }
     }
-    return assign_gated(t, pred, gate, n_rows, 1.0f);
+    /* ... but on such a segment only where the marker's point is clear:
+     * among neighbours closer together than the prediction's error (a
+     * hand's LEDs, a fast limb that stage 1 lost whole) the nearest is a
+     * guess, and the next frames keep the guess */
+    for (i = 0U; i < n_rows; i++) {
+        keep[i] = ((seen_seg[t->marker[t->rows[i]].segment] != 0U) || stage2_clear(t, pred, gate, n_rows, i)) ? 1U : 0U;
+    }
+    for (i = 0U; i < n_rows; i++) {
+        if (keep[i] != 0U) {
+            pred[n_keep] = pred[i];
+            gate[n_keep] = gate[i];
+            t->rows[n_keep] = t->rows[i];
+            n_keep++;
+        }
+    }
+    return assign_gated(t, pred, gate, n_keep, 1.0f);
 }
 
 /* Marker a's label (a point) goes to marker b, which had none. */

@@ -401,6 +401,64 @@ static void test_stage_skeleton(void **state)
     assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
 }
 
+/* stage 2 on a segment that holds no label: a marker is offered only where
+ * its point is clear. Marker 0 predicted at pw; a point 10 mm off it and a
+ * second point at 30 mm (squared ratio 0.11 < 0.35: clear), at 15 mm (0.44:
+ * not clear); a second marker of the segment predicted 15 mm from the first
+ * point (its squared distance 2.25 x marker 0's < 1 / 0.35: not clear); and
+ * the 15 mm second point when the segment holds a label (no test then). */
+static void clear_setup(float second_mm, bool rival, bool held_seg)
+{
+    const sk_model_t *m = sk_model_human();
+    int32_t s = sk_model_find_segment(m, "l_hand");
+    sk_vec3_t off = sk_vec3(0.03f, 0.0f, -0.05f);
+    sk_vec3_t pw;
+    fresh();
+    T.params.gate_skel_m = 0.06f;
+    T.params.gate_skel_wide_m = 0.06f;
+    pw = sk_frames_point(&T.frames, (uint32_t)s, off);
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.010f, 0.0f)));
+    add_obs(sk_vec3_add(pw, sk_vec3(0.0f, -0.001f * second_mm, 0.0f)));
+    if (rival) {
+        /* predicted 15 mm from point 0, 25 mm from point 1 */
+        add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+        T.marker[1].segment = (uint8_t)s;
+        T.marker[1].off_m = sk_mat3_tmulv(T.frames.rmat[s],
+                                          sk_vec3_sub(sk_vec3_add(pw, sk_vec3(0.0f, 0.010f, 0.015f)), T.frames.pos_m[s]));
+    }
+    if (held_seg) {
+        /* a third marker of the segment labeled on a third point */
+        uint32_t k = T.n_markers;
+        add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+        T.marker[k].segment = (uint8_t)s;
+        T.marker[k].off_m = sk_vec3(0.0f, 0.0f, -0.09f);
+        add_obs(sk_frames_point(&T.frames, (uint32_t)s, T.marker[k].off_m));
+        T.marker_obs[k] = 2;
+        T.obs_label[2] = (int16_t)k;
+    }
+}
+
+static void test_stage_skeleton_clear(void **state)
+{
+    (void)state;
+    clear_setup(30.0f, false, false);
+    assert_int_equal(sk_label_stage_skeleton(&T), 1);
+    assert_int_equal(T.obs_label[0], 0);
+    clear_setup(15.0f, false, false);
+    assert_int_equal(sk_label_stage_skeleton(&T), 0);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    assert_int_equal(T.obs_label[1], SK_LABEL_NONE);
+    clear_setup(30.0f, true, false);
+    assert_int_equal(sk_label_stage_skeleton(&T), 0);
+    assert_int_equal(T.obs_label[0], SK_LABEL_NONE);
+    clear_setup(15.0f, false, true);
+    assert_int_equal(sk_label_stage_skeleton(&T), 1);
+    assert_int_equal(T.obs_label[0], 0);
+}
+
 /* The move check after a solve: a label whose point lies where an unlabeled
  * marker of the same segment should be (and far from its own marker) moves
  * to that marker once it has sat there after three solves in a row; not when
@@ -1137,6 +1195,7 @@ int main(void)
         cmocka_unit_test(test_pred_optimal_not_greedy),
         cmocka_unit_test(test_pred_unbalanced),
         cmocka_unit_test(test_stage_skeleton),
+        cmocka_unit_test(test_stage_skeleton_clear),
         cmocka_unit_test(test_move_check),
         cmocka_unit_test(test_return_check),
         cmocka_unit_test(test_return_check_relative),
