@@ -325,6 +325,20 @@ static void test_pred_unbalanced(void **state)
     assert_int_equal(T.obs_label[21], 0);
 }
 
+/* A fresh tracker with stage 2's gates and marker 0 on segment seg_name at
+ * offset off; returns marker 0's predicted point. */
+static sk_vec3_t stage2_marker0(const char *seg_name, sk_vec3_t off, float gate_m, float wide_m)
+{
+    int32_t s = sk_model_find_segment(sk_model_human(), seg_name);
+    fresh();
+    T.params.gate_skel_m = gate_m;
+    T.params.gate_skel_wide_m = wide_m;
+    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
+    T.marker[0].segment = (uint8_t)s;
+    T.marker[0].off_m = off;
+    return sk_frames_point(&T.frames, (uint32_t)s, off);
+}
+
 /* stage 2: markers not labeled yet, against the skeleton's prediction */
 static void test_stage_skeleton(void **state)
 {
@@ -333,14 +347,8 @@ static void test_stage_skeleton(void **state)
     sk_vec3_t off = sk_vec3(0.035f, 0.0f, -0.1f);
     sk_vec3_t pw;
     (void)state;
-    fresh();
-    T.params.gate_skel_m = 0.04f;
-    T.params.gate_skel_wide_m = 0.04f;
-    pw = sk_frames_point(&T.frames, (uint32_t)s, off);
     /* marker 0: on the forearm, not seen last frame (far from where it was) */
-    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
-    T.marker[0].segment = (uint8_t)s;
-    T.marker[0].off_m = off;
+    pw = stage2_marker0("l_forearm", off, 0.04f, 0.04f);
     /* marker 1: same prediction but already labeled this frame -> not a row */
     add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
     T.marker[1].segment = (uint8_t)s;
@@ -409,17 +417,9 @@ static void test_stage_skeleton(void **state)
  * the 15 mm second point when the segment holds a label (no test then). */
 static void clear_setup(float second_mm, bool rival, bool held_seg)
 {
-    const sk_model_t *m = sk_model_human();
-    int32_t s = sk_model_find_segment(m, "l_hand");
+    int32_t s = sk_model_find_segment(sk_model_human(), "l_hand");
     sk_vec3_t off = sk_vec3(0.03f, 0.0f, -0.05f);
-    sk_vec3_t pw;
-    fresh();
-    T.params.gate_skel_m = 0.06f;
-    T.params.gate_skel_wide_m = 0.06f;
-    pw = sk_frames_point(&T.frames, (uint32_t)s, off);
-    add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
-    T.marker[0].segment = (uint8_t)s;
-    T.marker[0].off_m = off;
+    sk_vec3_t pw = stage2_marker0("l_hand", off, 0.06f, 0.06f);
     add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.010f, 0.0f)));
     add_obs(sk_vec3_add(pw, sk_vec3(0.0f, -0.001f * second_mm, 0.0f)));
     if (rival) {
