@@ -477,7 +477,9 @@ uint32_t sk_label_subtree(sk_tracker_t *t, const uint8_t *in_sub, float gate_m)
 }
 
 /* Row i (prediction pred[i]) tells its point apart (SK_STAGE2_CLEAR) among
- * the unlabeled points within its gate, and from the other rows. */
+ * the unlabeled points within its gate, and from the other rows. The second
+ * nearest is sought within the gate too: a point alone there must lie within
+ * sqrt(SK_STAGE2_CLEAR) of the gate. */
 static bool stage2_clear(const sk_tracker_t *t, const sk_vec3_t *pred, const float *gate, uint32_t n_rows, uint32_t i)
 {
     float d1 = gate[i] * gate[i];
