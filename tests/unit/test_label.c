@@ -423,7 +423,7 @@ static void clear_setup(float second_mm, bool rival, bool held_seg)
     add_obs(sk_vec3_add(pw, sk_vec3(0.0f, 0.010f, 0.0f)));
     add_obs(sk_vec3_add(pw, sk_vec3(0.0f, -0.001f * second_mm, 0.0f)));
     if (rival) {
-        /* predicted 15 mm from point 0, 25 mm from point 1 */
+        /* predicted 15 mm from point 0 (and 43 mm from point 1 at 30 mm) */
         add_marker(sk_vec3(5.0f, 5.0f, 5.0f), zero(), 0U);
         T.marker[1].segment = (uint8_t)s;
         T.marker[1].off_m = sk_mat3_tmulv(T.frames.rmat[s],

@@ -855,12 +855,6 @@ static uint64_t left_arm_markers(const scene_t *sc, int32_t *first_fa)
     return mask;
 }
 
-/* A limb left behind: the left forearm and hand (6 markers) are hidden for
- * 0.3 s while the elbow bends 0.9 rad further (the hand moves about 25 cm);
- * the upper arm stays in view. The tracker held the hidden limb where it
- * was, so its markers come back far outside the skeleton stage's gates. The
- * limb re-acquisition finds it among the unlabeled points on the first
- * frame back: every label is right from then on, no new marker is made. */
 /* pose_at, with segment `name` turned by `ang` rad about y from frame 30 on:
  * in its own frame (after its rotation) or, with `outer`, in its parent's. */
 static void turned_from_30(const sk_model_t *m, uint32_t i, sk_pose_t *p, const char *name, float ang, bool outer)
@@ -874,6 +868,12 @@ static void turned_from_30(const sk_model_t *m, uint32_t i, sk_pose_t *p, const 
     }
 }
 
+/* A limb left behind: the left forearm and hand (6 markers) are hidden for
+ * 0.3 s while the elbow bends 0.9 rad further (the hand moves about 25 cm);
+ * the upper arm stays in view. The tracker held the hidden limb where it
+ * was, so its markers come back far outside the skeleton stage's gates. The
+ * limb re-acquisition finds it among the unlabeled points on the first
+ * frame back: every label is right from then on, no new marker is made. */
 static void lost_limb_pose(const sk_model_t *m, uint32_t i, sk_pose_t *p)
 {
     turned_from_30(m, i, p, "l_forearm", -0.9f, false);
